@@ -1,0 +1,159 @@
+//! U.S. Standard Atmosphere 1976, 0 to 86 km geometric altitude.
+//!
+//! Source: *U.S. Standard Atmosphere, 1976* (NOAA-S/T 76-1562), the seven-layer model below
+//! 86 km. Constants and layer table as transcribed in `shared/reference/wind-atmosphere.md` §6:
+//! g0 = 9.80665 m/s², R* = 8.31432 J/(mol K), M0 = 0.0289644 kg/mol, r0 = 6 356 766 m (the
+//! radius of the geopotential conversion), gamma = 1.4, Sutherland viscosity
+//! mu = 1.458e-6 T^1.5 / (T + 110.4).
+//!
+//! Input is **geometric** altitude above mean sea level, converted to geopotential altitude
+//! H = r0 z / (r0 + z) before the layer equations (feeding z straight into them is a classic
+//! bug worth 2.4 % of pressure at 32 km). Between 80 and 86 km the kinetic temperature differs
+//! from the molecular-scale temperature by the factor M/M0 >= 0.99958; that factor is ignored
+//! here (it changes the speed of sound by < 0.03 %), pressure and density are exact.
+//!
+//! Outside the model range: below the sea-level base the first layer's lapse rate continues
+//! (as ISO 2533 does down to -2 km); above 86 km the atmosphere is continued as isothermal at
+//! the 86 km temperature, a documented approximation (density there is below 7e-6 kg/m³).
+//!
+//! Temperature offset (hot or cold day): the offset `dt_k` is added to the standard
+//! temperature at every altitude, pressure is kept at its standard value for the altitude
+//! (the pressure-altitude convention), and density and speed of sound follow from the ideal
+//! gas law with the offset temperature.
+
+/// Standard gravity used by the geopotential definition, m/s².
+pub const G0_MPS2: f64 = 9.806_65;
+/// Specific gas constant of air, R*/M0, J/(kg K).
+pub const R_AIR_J_PER_KG_K: f64 = 8.314_32 / 0.028_964_4;
+/// Ratio of specific heats.
+pub const GAMMA: f64 = 1.4;
+/// Earth radius used for geopotential altitude, m.
+pub const R0_M: f64 = 6_356_766.0;
+
+/// Layer bases: geopotential altitude (m'), lapse rate (K/m'), base temperature (K), base
+/// pressure (Pa). Base pressures are the published values (reference §6).
+const LAYERS: [(f64, f64, f64, f64); 8] = [
+    (0.0, -0.0065, 288.15, 101_325.0),
+    (11_000.0, 0.0, 216.65, 22_632.06),
+    (20_000.0, 0.001, 216.65, 5_474.889),
+    (32_000.0, 0.0028, 228.65, 868.018_7),
+    (47_000.0, 0.0, 270.65, 110.906_3),
+    (51_000.0, -0.0028, 270.65, 66.938_87),
+    (71_000.0, -0.002, 214.65, 3.956_420),
+    (84_852.0, 0.0, 186.946, 0.373_383_6),
+];
+
+/// Air properties at one point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirState {
+    /// Static temperature, K.
+    pub temperature_k: f64,
+    /// Static pressure, Pa.
+    pub pressure_pa: f64,
+    /// Density, kg/m³.
+    pub density_kgpm3: f64,
+    /// Speed of sound, m/s.
+    pub speed_of_sound_mps: f64,
+    /// Dynamic viscosity, Pa s.
+    pub viscosity_pa_s: f64,
+}
+
+/// The U.S. 1976 standard atmosphere with an optional uniform temperature offset.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Us1976 {
+    /// Offset added to the standard temperature at every altitude, K.
+    pub temperature_offset_k: f64,
+}
+
+impl Us1976 {
+    /// The standard day.
+    pub const STANDARD: Us1976 = Us1976 { temperature_offset_k: 0.0 };
+
+    /// Geopotential altitude (m') of a geometric altitude (m).
+    #[must_use]
+    pub fn geopotential_m(alt_m: f64) -> f64 {
+        R0_M * alt_m / (R0_M + alt_m)
+    }
+
+    /// Standard temperature (K) and pressure (Pa) at geopotential altitude `h` (m').
+    fn standard_t_p(h: f64) -> (f64, f64) {
+        let b = LAYERS.iter().rposition(|l| h >= l.0).unwrap_or(0);
+        let (hb, lapse, tb, pb) = LAYERS[b];
+        let dh = h - hb;
+        if lapse == 0.0 {
+            (tb, pb * (-G0_MPS2 * dh / (R_AIR_J_PER_KG_K * tb)).exp())
+        } else {
+            let t = tb + lapse * dh;
+            (t, pb * (tb / t).powf(G0_MPS2 / (R_AIR_J_PER_KG_K * lapse)))
+        }
+    }
+
+    /// Air properties at geometric altitude `alt_m` above mean sea level.
+    #[must_use]
+    pub fn at(&self, alt_m: f64) -> AirState {
+        let (t_std, p) = Self::standard_t_p(Self::geopotential_m(alt_m));
+        let t = t_std + self.temperature_offset_k;
+        AirState {
+            temperature_k: t,
+            pressure_pa: p,
+            density_kgpm3: p / (R_AIR_J_PER_KG_K * t),
+            speed_of_sound_mps: (GAMMA * R_AIR_J_PER_KG_K * t).sqrt(),
+            viscosity_pa_s: 1.458e-6 * t.powf(1.5) / (t + 110.4),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rel(a: f64, b: f64) -> f64 {
+        ((a - b) / b).abs()
+    }
+
+    /// Reference values at geometric altitude, reference §6 (computed, and compared there with
+    /// the published PDAS/Carmichael US76 tables): (z_m, T_K, p_Pa, rho, a).
+    const REFERENCE: [(f64, f64, f64, f64, f64); 9] = [
+        (0.0, 288.150, 101_325.0, 1.22500, 340.29),
+        (1_000.0, 281.651, 89_876.0, 1.11166, 336.43),
+        (5_000.0, 255.676, 54_048.0, 0.73643, 320.55),
+        (11_000.0, 216.774, 22_700.0, 0.36480, 295.15),
+        (20_000.0, 216.650, 5_529.3, 0.088910, 295.07),
+        (32_000.0, 228.490, 889.06, 0.013555, 303.02),
+        (47_000.0, 269.684, 115.85, 1.4965e-3, 329.21),
+        (71_000.0, 216.846, 4.4796, 7.1965e-5, 295.20),
+        (86_000.0, 186.946, 0.37338, 6.9578e-6, 274.10),
+    ];
+
+    #[test]
+    fn matches_published_table() {
+        for (z, t, p, rho, a) in REFERENCE {
+            let s = Us1976::STANDARD.at(z);
+            assert!((s.temperature_k - t).abs() < 2e-3, "T at {z}: {}", s.temperature_k);
+            assert!(rel(s.pressure_pa, p) < 1e-4, "p at {z}: {}", s.pressure_pa);
+            assert!(rel(s.density_kgpm3, rho) < 1e-4, "rho at {z}: {}", s.density_kgpm3);
+            assert!((s.speed_of_sound_mps - a).abs() < 0.01, "a at {z}: {}", s.speed_of_sound_mps);
+        }
+        let s0 = Us1976::STANDARD.at(0.0);
+        assert!(rel(s0.viscosity_pa_s, 1.7894e-5) < 1e-4);
+    }
+
+    #[test]
+    fn pressure_is_continuous_across_layer_bases() {
+        for l in LAYERS.iter().skip(1) {
+            let z = l.0 * R0_M / (R0_M - l.0);
+            let below = Us1976::STANDARD.at(z - 1e-6).pressure_pa;
+            let above = Us1976::STANDARD.at(z + 1e-6).pressure_pa;
+            assert!(rel(below, above) < 1e-5, "jump at {z}: {below} vs {above}");
+        }
+    }
+
+    #[test]
+    fn temperature_offset_keeps_pressure_and_lowers_density() {
+        let hot = Us1976 { temperature_offset_k: 15.0 }.at(1_000.0);
+        let std = Us1976::STANDARD.at(1_000.0);
+        assert_eq!(hot.pressure_pa, std.pressure_pa);
+        assert!((hot.temperature_k - std.temperature_k - 15.0).abs() < 1e-12);
+        assert!(rel(hot.density_kgpm3 * hot.temperature_k, std.density_kgpm3 * std.temperature_k) < 1e-12);
+    }
+}

@@ -1,0 +1,32 @@
+//! # sortie: batch Monte Carlo and wind-scenario campaigns for flight dynamics
+//!
+//! A campaign YAML is parsed into raw serde types ([`spec`]), validated and expanded into an
+//! immutable plan of runs ([`plan`]), each run is simulated by a pure model ([`sim`], using
+//! [`atmosphere`] and [`wind`]), and the results are streamed into Parquet part files by the
+//! I/O layer ([`io`]) under the control of the executor ([`exec`]), which also resumes an
+//! interrupted campaign exactly.
+//!
+//! Layering: `spec`, `plan`, `sim`, `atmosphere`, `wind`, `rng` and `table` are pure (no files,
+//! clocks, printing or globals). `io` and `exec` hold every file-system and thread concern. The
+//! command-line interface lives in the binary (`src/cli`) and holds no logic.
+//!
+//! Units are SI throughout, with the unit as a suffix of every name (`alt_m`, `t_s`,
+//! `qbar_pa`); degrees appear only at the edges, suffixed `_deg`. The frame of every vector is
+//! named in its identifier (`vel_ned_mps`: north, east, down).
+
+pub mod atmosphere;
+pub mod exec;
+pub mod io;
+pub mod plan;
+pub mod rng;
+pub mod sim;
+pub mod spec;
+pub mod table;
+pub mod wind;
+
+/// Version of the physics and output semantics. It is part of every spec hash: bump it when a
+/// change to the models or the output columns means old results must not be resumed.
+pub const MODEL_VERSION: u32 = 1;
+
+/// The crate version, recorded in manifests and Parquet metadata.
+pub const SORTIE_VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -1,0 +1,618 @@
+//! Raw campaign types: the YAML schema (v1), one-to-one.
+//!
+//! These types mirror the campaign file exactly. Unknown keys are rejected
+//! (`deny_unknown_fields`), enums are externally tagged or plain strings (serde buffering of
+//! untagged or internally tagged enums would lose line and column), and no unit conversion or
+//! semantic check happens here: that is the job of [`crate::plan`], which turns a
+//! [`CampaignSpec`] into a validated plan in SI units and names the spec path of every invalid
+//! value.
+//!
+//! Units are in the key names. Angles are degrees at this edge (`_deg`); everything else is SI.
+//! Wind directions are meteorological "from" azimuths; launch azimuth is clockwise from north;
+//! elevation is above the local horizontal.
+//!
+//! [`parse`] reads a campaign document (YAML errors carry line and column), [`path`] gives the
+//! dotted-path syntax shared by `--set`, grids and dispersions, and [`RunDoc`] is the
+//! per-run document those paths address.
+
+pub mod path;
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// An error in a campaign document or a `--set` override.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum SpecError {
+    /// The YAML could not be parsed into the schema. The message holds line, column and a
+    /// snippet.
+    #[error("{origin}: {message}")]
+    Yaml {
+        /// The file or other origin of the document.
+        origin: String,
+        /// The parser's message, with line and column.
+        message: String,
+        /// 1-based line, when known.
+        line: Option<u64>,
+        /// 1-based column, when known.
+        column: Option<u64>,
+    },
+    /// A `--set KEY=VALUE` override could not be applied.
+    #[error("--set {key}={value}: {message}")]
+    Override {
+        /// The dotted path.
+        key: String,
+        /// The value as given.
+        value: String,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+fn is_default<T: Default + PartialEq>(v: &T) -> bool {
+    *v == T::default()
+}
+fn one() -> f64 {
+    1.0
+}
+fn is_one(v: &f64) -> bool {
+    *v == 1.0
+}
+fn schema_v1() -> u32 {
+    1
+}
+fn default_winds() -> Vec<WindSpec> {
+    vec![WindSpec { name: "calm".into(), kind: WindKind::None, ..WindSpec::default() }]
+}
+
+/// A whole campaign file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CampaignSpec {
+    /// Schema version; only 1 exists.
+    #[serde(default = "schema_v1")]
+    pub schema_version: u32,
+    /// Campaign name: the default output directory is `results/<name>/`.
+    pub name: String,
+    /// Free text.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// Campaign seed of every random stream.
+    pub seed: u64,
+    /// Monte Carlo samples per grid cell and wind scenario.
+    pub runs: u64,
+    /// Vehicle model.
+    pub model: ModelKind,
+    /// The vehicle, inline.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vehicle: Option<VehicleSpec>,
+    /// The vehicle, as a path to a YAML file relative to the campaign file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vehicle_file: Option<String>,
+    /// Launch or start conditions.
+    pub launch: LaunchSpec,
+    /// Atmosphere model.
+    #[serde(default)]
+    pub atmosphere: AtmosphereSpec,
+    /// Gravity model.
+    #[serde(default)]
+    pub gravity: GravitySpec,
+    /// Wind scenarios, each crossed with every grid cell.
+    #[serde(default = "default_winds")]
+    pub winds: Vec<WindSpec>,
+    /// Parameter grid axes (full factorial).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub grid: Vec<GridAxisSpec>,
+    /// Monte Carlo dispersions.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub dispersions: Vec<DispersionSpec>,
+    /// Integrator settings.
+    pub integrator: IntegratorSpec,
+    /// Termination events.
+    #[serde(default)]
+    pub termination: TerminationSpec,
+    /// What to write.
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+/// The dynamics model of every run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModelKind {
+    /// 3-DOF translational point mass over a flat, non-rotating Earth.
+    PointMass,
+    /// Rigid-body 6-DOF (reserved in schema v1; not yet implemented).
+    SixDof,
+}
+
+/// A point-mass vehicle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSpec {
+    /// Vehicle name.
+    pub name: String,
+    /// Free text: provenance and assumptions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// Reference diameter; the reference area is pi d^2 / 4. Give this or `reference_area_m2`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference_diameter_m: Option<f64>,
+    /// Reference area of the drag coefficient.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference_area_m2: Option<f64>,
+    /// Mass without propellant.
+    pub dry_mass_kg: f64,
+    /// Propellant mass, expended in proportion to the delivered impulse.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub propellant_mass_kg: f64,
+    /// Drag coefficient table against Mach number.
+    pub drag: DragSpec,
+    /// Multiplier of the drag coefficient (for dispersions).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub cd_scale: f64,
+    /// Rocket motor, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motor: Option<MotorSpec>,
+}
+
+/// Drag coefficient against Mach number (zero-lift drag along the air-relative velocity).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DragSpec {
+    /// Mach numbers, strictly increasing.
+    pub mach: Vec<f64>,
+    /// Drag coefficients.
+    pub cd: Vec<f64>,
+}
+
+/// A thrust-time table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotorSpec {
+    /// Times from ignition, strictly increasing, starting at 0.
+    pub t_s: Vec<f64>,
+    /// Thrust at those times; zero after the last time.
+    pub thrust_n: Vec<f64>,
+    /// Multiplier of the total impulse (thrust scaled at the same burn time).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub impulse_scale: f64,
+    /// Multiplier of the burn time (thrust divided by it, so the impulse is unchanged).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub burn_time_scale: f64,
+}
+
+/// Launch site and initial velocity.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LaunchSpec {
+    /// Geodetic latitude of the site.
+    pub lat_deg: f64,
+    /// Longitude of the site.
+    pub lon_deg: f64,
+    /// Site altitude above mean sea level.
+    pub alt_m: f64,
+    /// Initial speed along the launch direction (with `elevation_deg` and `azimuth_deg`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_mps: Option<f64>,
+    /// Launch elevation above the horizontal.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elevation_deg: Option<f64>,
+    /// Launch azimuth, clockwise from north; also the downrange direction.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub azimuth_deg: Option<f64>,
+    /// Initial velocity over the ground, NED (instead of speed, elevation and azimuth).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vel_ned_mps: Option<[f64; 3]>,
+    /// Launch rail length: motion is constrained to the launch direction until this distance.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub rail_length_m: f64,
+}
+
+/// Atmosphere model.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AtmosphereSpec {
+    /// Model name.
+    #[serde(default)]
+    pub model: AtmosphereModel,
+    /// Offset added to the standard temperature (hot day > 0).
+    #[serde(default)]
+    pub temperature_offset_k: f64,
+}
+
+/// Atmosphere models.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AtmosphereModel {
+    /// U.S. Standard Atmosphere 1976.
+    #[default]
+    Us1976,
+}
+
+/// Gravity model.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GravitySpec {
+    /// Model name.
+    #[serde(default)]
+    pub model: GravityModel,
+    /// Surface gravity; default: WGS-84 normal gravity at the site latitude.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub g0_mps2: Option<f64>,
+}
+
+/// Gravity models.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GravityModel {
+    /// g0 at every altitude.
+    Constant,
+    /// g0 (R / (R + h))^2 with the mean Earth radius R.
+    #[default]
+    InverseSquare,
+}
+
+/// One wind scenario. Fields not used by `kind` must be absent.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WindSpec {
+    /// Scenario name, unique in the campaign; a column of the results.
+    pub name: String,
+    /// Model.
+    pub kind: WindKind,
+    /// Wind speed (constant), or the speed at `ref_height_m` (power law).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_mps: Option<f64>,
+    /// Direction the wind blows from, clockwise from north.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub from_deg: Option<f64>,
+    /// Reference height above ground of the power law.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ref_height_m: Option<f64>,
+    /// Power-law exponent n.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub exponent: Option<f64>,
+    /// Height above ground above which the power-law speed stays constant (gradient height).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cap_height_m: Option<f64>,
+}
+
+/// Wind models.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WindKind {
+    /// Still air.
+    #[default]
+    None,
+    /// The same wind at every height.
+    Constant,
+    /// Power-law boundary layer.
+    PowerLaw,
+}
+
+/// A grid axis: one parameter and its values. Give exactly one of `values`, `linspace`,
+/// `range`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridAxisSpec {
+    /// Parameter path, e.g. `launch.elevation_deg`.
+    pub param: String,
+    /// Explicit values.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub values: Option<Vec<f64>>,
+    /// `num` evenly spaced values from `start` to `stop` inclusive.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub linspace: Option<LinspaceSpec>,
+    /// Values from `start` by `step` up to and including `stop`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub range: Option<RangeSpec>,
+}
+
+/// Evenly spaced values, both ends included.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinspaceSpec {
+    /// First value.
+    pub start: f64,
+    /// Last value.
+    pub stop: f64,
+    /// Number of values (>= 1).
+    pub num: u64,
+}
+
+/// Values start, start + step, ... not beyond stop (stop included when reached).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RangeSpec {
+    /// First value.
+    pub start: f64,
+    /// Upper (or lower, for a negative step) bound.
+    pub stop: f64,
+    /// Increment, non-zero.
+    pub step: f64,
+}
+
+/// How a drawn value x combines with the nominal value of the parameter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Apply {
+    /// nominal + x (absolute deviation in the parameter's unit).
+    #[default]
+    Offset,
+    /// nominal (1 + x) (x is a fraction of the nominal).
+    Relative,
+    /// nominal x (x is a factor, e.g. a lognormal around 1).
+    Scale,
+    /// x (the distribution gives the value itself).
+    Value,
+}
+
+/// A Monte Carlo dispersion: one parameter, one distribution. Give exactly one distribution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DispersionSpec {
+    /// Parameter path, e.g. `vehicle.dry_mass_kg`.
+    pub param: String,
+    /// How the draw combines with the nominal value.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub apply: Apply,
+    /// Normal distribution.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normal: Option<NormalSpec>,
+    /// Uniform distribution on [min, max).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uniform: Option<UniformSpec>,
+    /// Normal distribution truncated to [min, max].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub truncated_normal: Option<TruncatedNormalSpec>,
+    /// Triangular distribution.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub triangular: Option<TriangularSpec>,
+    /// Lognormal distribution: ln x is normal with mean `mu` and standard deviation `sigma`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lognormal: Option<LognormalSpec>,
+}
+
+/// Normal distribution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NormalSpec {
+    /// Mean (default 0).
+    #[serde(default)]
+    pub mean: f64,
+    /// Standard deviation, >= 0.
+    pub std: f64,
+}
+
+/// Uniform distribution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UniformSpec {
+    /// Lower bound.
+    pub min: f64,
+    /// Upper bound.
+    pub max: f64,
+}
+
+/// Truncated normal distribution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TruncatedNormalSpec {
+    /// Mean of the parent normal (default 0).
+    #[serde(default)]
+    pub mean: f64,
+    /// Standard deviation of the parent normal, > 0.
+    pub std: f64,
+    /// Lower bound.
+    pub min: f64,
+    /// Upper bound.
+    pub max: f64,
+}
+
+/// Triangular distribution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TriangularSpec {
+    /// Lower bound.
+    pub min: f64,
+    /// Most likely value.
+    pub peak: f64,
+    /// Upper bound.
+    pub max: f64,
+}
+
+/// Lognormal distribution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LognormalSpec {
+    /// Mean of ln x (default 0, i.e. median 1).
+    #[serde(default)]
+    pub mu: f64,
+    /// Standard deviation of ln x, >= 0.
+    pub sigma: f64,
+}
+
+/// Integrator settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntegratorSpec {
+    /// Method.
+    #[serde(default)]
+    pub method: IntegratorMethod,
+    /// Step size.
+    pub dt_s: f64,
+    /// Time budget: a run that reaches it without a termination event fails.
+    pub max_time_s: f64,
+}
+
+/// Integration methods.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum IntegratorMethod {
+    /// Classical fixed-step fourth-order Runge-Kutta.
+    #[default]
+    Rk4,
+}
+
+/// Termination events. Ground impact always ends a run.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TerminationSpec {
+    /// Altitude (above mean sea level) of the ground-impact event; default: the site altitude.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ground_alt_m: Option<f64>,
+    /// End the run at apogee.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub at_apogee: bool,
+    /// End the run (successfully) at this time.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_s: Option<f64>,
+}
+
+fn default_chunk_runs() -> u64 {
+    1_000
+}
+
+/// Output settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Runs per part file (and per resume unit).
+    #[serde(default = "default_chunk_runs")]
+    pub chunk_runs: u64,
+    /// Decimated time histories, if wanted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trajectories: Option<TrajectorySpec>,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        Self { chunk_runs: default_chunk_runs(), trajectories: None }
+    }
+}
+
+/// Trajectory output.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrajectorySpec {
+    /// Sampling interval of the time histories (the start and the final event are always
+    /// included).
+    pub every_s: f64,
+}
+
+/// The document one run is built from: everything a parameter path can address.
+///
+/// Paths of grids and dispersions name a number in this document: `vehicle.*`, `launch.*`,
+/// `atmosphere.*`, `gravity.*`, `integrator.*`, `termination.*`, and `wind.*`, which is the
+/// run's wind scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunDoc {
+    /// The vehicle.
+    pub vehicle: VehicleSpec,
+    /// Launch conditions.
+    pub launch: LaunchSpec,
+    /// Atmosphere.
+    pub atmosphere: AtmosphereSpec,
+    /// Gravity.
+    pub gravity: GravitySpec,
+    /// The run's wind scenario.
+    pub wind: WindSpec,
+    /// Integrator.
+    pub integrator: IntegratorSpec,
+    /// Termination events.
+    pub termination: TerminationSpec,
+}
+
+fn yaml_error(origin: &str, e: serde_saphyr::Error) -> SpecError {
+    let loc = e.location();
+    SpecError::Yaml {
+        origin: origin.to_string(),
+        message: e.to_string(),
+        line: loc.map(|l| l.line()),
+        column: loc.map(|l| l.column()),
+    }
+}
+
+/// Parses a campaign document. `origin` names it in errors (usually the file path).
+pub fn parse(src: &str, origin: &str) -> Result<CampaignSpec, SpecError> {
+    serde_saphyr::from_str(src).map_err(|e| yaml_error(origin, e))
+}
+
+/// Parses a vehicle document (the contents of a `vehicle_file`).
+pub fn parse_vehicle(src: &str, origin: &str) -> Result<VehicleSpec, SpecError> {
+    serde_saphyr::from_str(src).map_err(|e| yaml_error(origin, e))
+}
+
+/// Applies one `--set KEY=VALUE` override to a spec and re-checks it against the schema.
+///
+/// `KEY` is a dotted path into the campaign document (`runs`, `integrator.dt_s`,
+/// `winds[1].speed_mps`, `vehicle.dry_mass_kg`). `VALUE` is read as JSON when it parses as
+/// JSON (numbers, `true`, `null`, `[1, 2]`, `"text"`), otherwise as a plain string. The key must
+/// name an existing value or a missing key of an existing mapping; the result must satisfy
+/// the schema (unknown keys and wrong types are rejected).
+pub fn apply_override(spec: &CampaignSpec, key: &str, value: &str) -> Result<CampaignSpec, SpecError> {
+    let err = |message: String| SpecError::Override { key: key.into(), value: value.into(), message };
+    let p = path::Path::parse(key).map_err(|e| err(e.to_string()))?;
+    let mut doc = serde_json::to_value(spec).map_err(|e| err(e.to_string()))?;
+    let new: serde_json::Value =
+        serde_json::from_str(value).unwrap_or_else(|_| serde_json::Value::String(value.to_string()));
+    p.set(&mut doc, new).map_err(|e| err(e.to_string()))?;
+    serde_json::from_value(doc).map_err(|e| err(e.to_string()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = "\
+name: t
+seed: 1
+runs: 2
+model: point_mass
+vehicle:
+  name: ball
+  reference_area_m2: 0.01
+  dry_mass_kg: 1.0
+  drag: { mach: [0, 1], cd: [0.5, 0.5] }
+launch: { lat_deg: 0, lon_deg: 0, alt_m: 0, speed_mps: 10, elevation_deg: 45, azimuth_deg: 0 }
+integrator: { dt_s: 0.01, max_time_s: 10 }
+";
+
+    #[test]
+    fn parses_minimal_campaign_with_defaults() {
+        let s = parse(MINIMAL, "t.yaml").unwrap();
+        assert_eq!(s.runs, 2);
+        assert_eq!(s.winds.len(), 1);
+        assert_eq!(s.output.chunk_runs, 1000);
+        assert_eq!(s.vehicle.unwrap().cd_scale, 1.0);
+    }
+
+    #[test]
+    fn unknown_key_is_rejected_with_line_and_column() {
+        let bad = MINIMAL.replace("dry_mass_kg: 1.0", "dry_mass_kgg: 1.0");
+        match parse(&bad, "t.yaml") {
+            Err(SpecError::Yaml { line, column, message, .. }) => {
+                assert_eq!(line, Some(8), "{message}");
+                assert_eq!(column, Some(3), "{message}");
+                assert!(message.contains("dry_mass_kgg"), "{message}");
+            }
+            other => panic!("expected a YAML error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn override_sets_scalars_and_rejects_unknown_keys() {
+        let s = parse(MINIMAL, "t.yaml").unwrap();
+        let s2 = apply_override(&s, "runs", "5000").unwrap();
+        assert_eq!(s2.runs, 5000);
+        let s3 = apply_override(&s2, "integrator.dt_s", "0.005").unwrap();
+        assert_eq!(s3.integrator.dt_s, 0.005);
+        let s4 = apply_override(&s3, "vehicle.dry_mass_kg", "2").unwrap();
+        assert_eq!(s4.vehicle.as_ref().unwrap().dry_mass_kg, 2.0);
+        assert!(apply_override(&s, "integrator.dtt_s", "1").is_err());
+        assert!(apply_override(&s, "runs", "many").is_err());
+        assert!(apply_override(&s, "nothing.here", "1").is_err());
+    }
+}

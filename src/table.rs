@@ -1,0 +1,144 @@
+//! One-dimensional lookup tables with linear interpolation.
+//!
+//! Used for drag coefficient against Mach number and thrust against time. The abscissa must be
+//! strictly increasing and every value finite; this is checked when the table is built.
+//!
+//! Out-of-range policy: [`Table1::eval`] clamps to the first or last ordinate (the usual
+//! convention for aerodynamic tables, and what the seed-003 projectile data needs below M 0.2).
+
+use thiserror::Error;
+
+/// Why a table could not be built.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum TableError {
+    #[error("the table needs at least 2 points, it has {0}")]
+    TooShort(usize),
+    #[error("abscissa and ordinate lengths differ ({0} and {1})")]
+    LengthMismatch(usize, usize),
+    #[error("abscissa is not strictly increasing at index {0} ({1} then {2})")]
+    NotIncreasing(usize, f64, f64),
+    #[error("value at index {0} is not finite")]
+    NotFinite(usize),
+}
+
+/// A piecewise-linear table y(x).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table1 {
+    x: Vec<f64>,
+    y: Vec<f64>,
+}
+
+impl Table1 {
+    /// Builds a table, checking lengths, finiteness and strictly increasing abscissa.
+    pub fn new(x: Vec<f64>, y: Vec<f64>) -> Result<Self, TableError> {
+        if x.len() != y.len() {
+            return Err(TableError::LengthMismatch(x.len(), y.len()));
+        }
+        if x.len() < 2 {
+            return Err(TableError::TooShort(x.len()));
+        }
+        for (i, v) in x.iter().chain(y.iter()).enumerate() {
+            if !v.is_finite() {
+                return Err(TableError::NotFinite(i % x.len()));
+            }
+        }
+        for i in 1..x.len() {
+            if x[i] <= x[i - 1] {
+                return Err(TableError::NotIncreasing(i, x[i - 1], x[i]));
+            }
+        }
+        Ok(Self { x, y })
+    }
+
+    /// Abscissa values.
+    #[must_use]
+    pub fn x(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// Ordinate values.
+    #[must_use]
+    pub fn y(&self) -> &[f64] {
+        &self.y
+    }
+
+    /// Index `i` of the segment `[x[i], x[i+1]]` that holds `x` (clamped to the end segments).
+    fn segment(&self, x: f64) -> usize {
+        let n = self.x.len();
+        // partition_point: first index whose abscissa is > x.
+        let p = self.x.partition_point(|&xi| xi <= x);
+        p.clamp(1, n - 1) - 1
+    }
+
+    /// Linear interpolation, clamped to the end values outside the abscissa range.
+    #[must_use]
+    pub fn eval(&self, x: f64) -> f64 {
+        let n = self.x.len();
+        if x <= self.x[0] {
+            return self.y[0];
+        }
+        if x >= self.x[n - 1] {
+            return self.y[n - 1];
+        }
+        let i = self.segment(x);
+        let f = (x - self.x[i]) / (self.x[i + 1] - self.x[i]);
+        self.y[i] + f * (self.y[i + 1] - self.y[i])
+    }
+
+    /// Integral of the interpolant from `x[0]` to `x` (exact for the piecewise-linear function;
+    /// zero before the first abscissa, and the interpolant is taken as zero after the last).
+    #[must_use]
+    pub fn integral_to(&self, x: f64) -> f64 {
+        let n = self.x.len();
+        if x <= self.x[0] {
+            return 0.0;
+        }
+        let mut sum = 0.0;
+        for i in 0..n - 1 {
+            let (x0, x1) = (self.x[i], self.x[i + 1]);
+            if x >= x1 {
+                sum += 0.5 * (self.y[i] + self.y[i + 1]) * (x1 - x0);
+            } else {
+                let yx = self.y[i] + (x - x0) / (x1 - x0) * (self.y[i + 1] - self.y[i]);
+                sum += 0.5 * (self.y[i] + yx) * (x - x0);
+                break;
+            }
+        }
+        sum
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolates_and_clamps() {
+        let t = Table1::new(vec![0.0, 1.0, 3.0], vec![1.0, 3.0, -1.0]).unwrap();
+        assert_eq!(t.eval(-5.0), 1.0);
+        assert_eq!(t.eval(0.5), 2.0);
+        assert_eq!(t.eval(1.0), 3.0);
+        assert_eq!(t.eval(2.0), 1.0);
+        assert_eq!(t.eval(9.0), -1.0);
+    }
+
+    #[test]
+    fn integral_is_exact_for_piecewise_linear() {
+        let t = Table1::new(vec![0.0, 1.0, 3.0], vec![0.0, 2.0, 2.0]).unwrap();
+        assert_eq!(t.integral_to(0.5), 0.25);
+        assert_eq!(t.integral_to(1.0), 1.0);
+        assert_eq!(t.integral_to(3.0), 5.0);
+        assert_eq!(t.integral_to(10.0), 5.0);
+    }
+
+    #[test]
+    fn rejects_bad_tables() {
+        assert_eq!(Table1::new(vec![0.0], vec![1.0]), Err(TableError::TooShort(1)));
+        assert!(matches!(
+            Table1::new(vec![0.0, 0.0], vec![1.0, 2.0]),
+            Err(TableError::NotIncreasing(1, _, _))
+        ));
+        assert!(matches!(Table1::new(vec![0.0, 1.0], vec![1.0]), Err(TableError::LengthMismatch(2, 1))));
+        assert!(matches!(Table1::new(vec![0.0, 1.0], vec![f64::NAN, 1.0]), Err(TableError::NotFinite(0))));
+    }
+}
