@@ -1,1 +1,468 @@
+//! The campaign planner: a validated, immutable expansion of a campaign into runs.
+//!
+//! A [`Plan`] is built from a resolved [`CampaignSpec`] (vehicle file inlined, overrides
+//! applied). It checks every value (errors name the spec path, e.g. `winds[2].speed_mps`,
+//! `dispersions[0].normal.std`), builds the distributions, and then describes run `i` on
+//! demand: the table of runs is never held in memory.
+//!
+//! **Run order.** The total is `runs × cells × winds`. Runs are sample-major:
+//! `run_index = (sample_index × cells + grid_cell) × winds + wind_index`, so raising `runs`
+//! appends runs after the existing ones and the first N runs of a 2N-run campaign are those of
+//! the N-run campaign. Grid cells enumerate the full factorial of the axes with the last axis
+//! varying fastest.
+//!
+//! **Parameters.** Grid axes and dispersions name numbers in the run document
+//! ([`RunDoc`]) by path; `wind.*` is the run's wind scenario. A grid value replaces the nominal
+//! value; a dispersion draw then combines with it (see [`crate::spec::Apply`]). A parameter
+//! that does not exist in a run's wind scenario (say `wind.exponent` in a constant-wind
+//! scenario) does not apply to that run and is recorded as null.
+//!
+//! **Randomness.** The draw of dispersion `param` for run `i` comes from the stream
+//! `rng::stream(seed, i, "dispersion:" + param)`, so it is independent of every other draw,
+//! of thread scheduling and of where a resumed campaign restarts.
 
+pub mod dist;
+pub mod resolve;
+
+use crate::rng;
+use crate::sim::RunInputs;
+use crate::spec::path::Path;
+use crate::spec::{CampaignSpec, GridAxisSpec, ModelKind, RunDoc};
+use dist::Dist;
+pub use resolve::{Invalid, resolve};
+use serde_json::Value;
+use thiserror::Error;
+
+/// A campaign that cannot be planned.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("{path}: {message}")]
+pub struct PlanError {
+    /// Spec path of the offending value.
+    pub path: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+fn err<T>(path: impl Into<String>, message: impl Into<String>) -> Result<T, PlanError> {
+    Err(PlanError { path: path.into(), message: message.into() })
+}
+
+/// Upper bound of grid cells × wind scenarios whose nominal documents are all checked at plan
+/// time; larger campaigns check every wind scenario with every axis value instead.
+const FULL_CHECK_LIMIT: u64 = 20_000;
+
+/// Where a run sits in the campaign.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct RunKey {
+    /// Global run index.
+    pub run_index: u64,
+    /// Monte Carlo sample index.
+    pub sample_index: u64,
+    /// Grid cell index.
+    pub grid_cell: u64,
+    /// Wind scenario index.
+    pub wind_index: u64,
+}
+
+/// A parameter column of the run table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamColumn {
+    /// Path in the run document.
+    pub path: Path,
+    /// Column name (the path with `.` as `_`).
+    pub column: String,
+    /// Grid axis that sets it, if any.
+    grid_axis: Option<usize>,
+    /// Dispersion that perturbs it, if any: distribution, rule, stream name.
+    dispersion: Option<(Dist, crate::spec::Apply, String)>,
+}
+
+/// A wind scenario with its nominal run document.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// Name.
+    pub name: String,
+    /// JSON image of the nominal [`RunDoc`] of this scenario.
+    doc: Value,
+}
+
+/// One planned run: identity, parameter values and the resolved inputs.
+#[derive(Debug, Clone)]
+pub struct PlannedRun {
+    /// Identity.
+    pub key: RunKey,
+    /// Value of every parameter column (None where the parameter does not apply).
+    pub params: Vec<Option<f64>>,
+    /// Simulation inputs, or why this run's document is invalid.
+    pub inputs: Result<RunInputs, Invalid>,
+}
+
+/// A validated campaign plan.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    spec: CampaignSpec,
+    axes: Vec<Vec<f64>>,
+    scenarios: Vec<Scenario>,
+    columns: Vec<ParamColumn>,
+    trajectory_every_s: Option<f64>,
+}
+
+fn axis_values(i: usize, a: &GridAxisSpec) -> Result<Vec<f64>, PlanError> {
+    let at = |k: &str| format!("grid[{i}].{k}");
+    let given = [a.values.is_some(), a.linspace.is_some(), a.range.is_some()].iter().filter(|g| **g).count();
+    if given != 1 {
+        return err(at("param"), format!("give exactly one of values, linspace, range ({given} given)"));
+    }
+    let vals = if let Some(v) = &a.values {
+        v.clone()
+    } else if let Some(l) = &a.linspace {
+        if l.num == 0 {
+            return err(at("linspace.num"), "must be >= 1");
+        }
+        if l.num > 1_000_000 {
+            return err(at("linspace.num"), "must be <= 1000000");
+        }
+        if l.num == 1 {
+            vec![l.start]
+        } else {
+            (0..l.num).map(|k| l.start + (l.stop - l.start) * k as f64 / (l.num - 1) as f64).collect()
+        }
+    } else {
+        let r = a.range.as_ref().expect("one is given");
+        if !(r.step.is_finite() && r.step != 0.0) || (r.stop - r.start) * r.step < 0.0 {
+            return err(at("range.step"), "must be non-zero and point from start toward stop");
+        }
+        let n = ((r.stop - r.start) / r.step * (1.0 + 1e-12)).floor();
+        if !(n < 1e6) {
+            return err(at("range"), "gives more than 1000000 values");
+        }
+        (0..=n as u64).map(|k| r.start + r.step * k as f64).collect()
+    };
+    if vals.is_empty() {
+        return err(at("values"), "the grid axis is empty");
+    }
+    if let Some(k) = vals.iter().position(|v| !v.is_finite()) {
+        return err(at(&format!("values[{k}]")), "must be finite");
+    }
+    Ok(vals)
+}
+
+fn safe_name(s: &str) -> bool {
+    !s.is_empty()
+        && !s.starts_with('.')
+        && s.len() <= 128
+        && s.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+}
+
+/// Maps a run-document path back to the campaign file for wind scenario `w`.
+fn spec_path(doc_path: &str, w: usize) -> String {
+    match doc_path.strip_prefix("wind") {
+        Some(rest) if rest.is_empty() || rest.starts_with('.') => format!("winds[{w}]{rest}"),
+        _ => doc_path.to_string(),
+    }
+}
+
+impl Plan {
+    /// Validates a resolved spec and builds the plan.
+    pub fn new(spec: CampaignSpec) -> Result<Plan, PlanError> {
+        if spec.schema_version != 1 {
+            return err("schema_version", format!("only schema version 1 exists (got {})", spec.schema_version));
+        }
+        if !safe_name(&spec.name) {
+            return err("name", "must be 1-128 characters of letters, digits, '_', '-' or '.', not starting with '.'");
+        }
+        if spec.runs == 0 {
+            return err("runs", "must be >= 1");
+        }
+        if spec.model == ModelKind::SixDof {
+            return err("model", "six_dof is reserved by schema v1 but not implemented yet; use point_mass");
+        }
+        let Some(vehicle) = spec.vehicle.clone() else {
+            return err("vehicle", "give the vehicle inline (vehicle) or as a file (vehicle_file)");
+        };
+        if spec.vehicle_file.is_some() {
+            return err("vehicle_file", "give either vehicle or vehicle_file, not both");
+        }
+        if spec.output.chunk_runs == 0 {
+            return err("output.chunk_runs", "must be >= 1");
+        }
+        let trajectory_every_s = match &spec.output.trajectories {
+            Some(t) if !(t.every_s.is_finite() && t.every_s > 0.0) => {
+                return err("output.trajectories.every_s", format!("must be > 0 (got {})", t.every_s));
+            }
+            Some(t) => Some(t.every_s),
+            None => None,
+        };
+        if spec.winds.is_empty() {
+            return err("winds", "give at least one wind scenario (kind: none for still air)");
+        }
+        let mut scenarios = Vec::new();
+        for (i, w) in spec.winds.iter().enumerate() {
+            if !safe_name(&w.name) {
+                return err(format!("winds[{i}].name"), "must be 1-128 characters of letters, digits, '_', '-' or '.'");
+            }
+            if spec.winds[..i].iter().any(|o| o.name == w.name) {
+                return err(format!("winds[{i}].name"), format!("duplicate wind scenario name `{}`", w.name));
+            }
+            let doc = RunDoc {
+                vehicle: vehicle.clone(),
+                launch: spec.launch.clone(),
+                atmosphere: spec.atmosphere.clone(),
+                gravity: spec.gravity.clone(),
+                wind: w.clone(),
+                integrator: spec.integrator.clone(),
+                termination: spec.termination.clone(),
+            };
+            let doc = serde_json::to_value(&doc).map_err(|e| PlanError { path: "".into(), message: e.to_string() })?;
+            scenarios.push(Scenario { name: w.name.clone(), doc });
+        }
+
+        // Parameter columns: grid axes first, then dispersions of other parameters.
+        let mut columns: Vec<ParamColumn> = Vec::new();
+        let mut axes = Vec::new();
+        let names_number = |p: &Path| scenarios.iter().any(|s| p.get(&s.doc).is_some_and(Value::is_number));
+        let parse_param = |at: String, text: &str| -> Result<Path, PlanError> {
+            let p = Path::parse(text).map_err(|e| PlanError { path: at.clone(), message: e.to_string() })?;
+            if !names_number(&p) {
+                return err(
+                    at,
+                    format!(
+                        "`{text}` names no number of the run document (vehicle.*, launch.*, wind.*, atmosphere.*, \
+                         gravity.*, integrator.*, termination.*); an optional value must be given a nominal value first"
+                    ),
+                );
+            }
+            Ok(p)
+        };
+        for (i, a) in spec.grid.iter().enumerate() {
+            let path = parse_param(format!("grid[{i}].param"), &a.param)?;
+            if columns.iter().any(|c| c.path == path) {
+                return err(format!("grid[{i}].param"), format!("`{}` is already a grid axis", a.param));
+            }
+            axes.push(axis_values(i, a)?);
+            columns.push(ParamColumn { column: path.column_name(), path, grid_axis: Some(i), dispersion: None });
+        }
+        for (i, d) in spec.dispersions.iter().enumerate() {
+            let at = format!("dispersions[{i}]");
+            let path = parse_param(format!("{at}.param"), &d.param)?;
+            let dist = Dist::from_spec(d).map_err(|(p, m)| PlanError { path: format!("{at}.{p}"), message: m })?;
+            let stream = format!("dispersion:{}", path.as_str());
+            match columns.iter_mut().find(|c| c.path == path) {
+                Some(c) if c.dispersion.is_some() => {
+                    return err(format!("{at}.param"), format!("`{}` is already dispersed", d.param));
+                }
+                Some(c) => c.dispersion = Some((dist, d.apply, stream)),
+                None => columns.push(ParamColumn {
+                    column: path.column_name(),
+                    path,
+                    grid_axis: None,
+                    dispersion: Some((dist, d.apply, stream)),
+                }),
+            }
+        }
+        for (i, c) in columns.iter().enumerate() {
+            if let Some(o) = columns[..i].iter().find(|o| o.column == c.column) {
+                return err("grid", format!("parameters `{}` and `{}` map to one column name", o.path, c.path));
+            }
+        }
+        let n_cells = axes.iter().try_fold(1u64, |acc, a| acc.checked_mul(a.len() as u64));
+        let total = n_cells
+            .and_then(|c| c.checked_mul(scenarios.len() as u64))
+            .and_then(|c| c.checked_mul(spec.runs))
+            .filter(|t| *t < (1u64 << 53));
+        if total.is_none() {
+            return err("grid", "the campaign has more than 2^53 runs");
+        }
+        let plan = Plan { spec, axes, scenarios, columns, trajectory_every_s };
+        plan.check_nominals()?;
+        Ok(plan)
+    }
+
+    /// Checks the nominal (undispersed) document of every grid cell and wind scenario, or of
+    /// every axis value in every scenario when there are too many cells.
+    fn check_nominals(&self) -> Result<(), PlanError> {
+        let combos = self.n_cells() * self.n_winds();
+        let check = |w: usize, cell_values: &[(usize, f64)]| -> Result<(), PlanError> {
+            let mut doc = self.scenarios[w].doc.clone();
+            for &(ci, v) in cell_values {
+                let c = &self.columns[ci];
+                if c.path.get(&doc).is_some_and(Value::is_number) {
+                    c.path.set(&mut doc, v.into()).expect("the path exists");
+                }
+            }
+            let fail = |path: String, message: String| {
+                let mut message = message;
+                if !cell_values.is_empty() {
+                    let cell: Vec<String> =
+                        cell_values.iter().map(|(ci, v)| format!("{}={v}", self.columns[*ci].path)).collect();
+                    message = format!("{message} (grid values {})", cell.join(", "));
+                }
+                PlanError { path, message }
+            };
+            let doc: RunDoc =
+                serde_json::from_value(doc).map_err(|e| fail(format!("winds[{w}]"), e.to_string()))?;
+            resolve(&doc, self.trajectory_every_s).map(|_| ()).map_err(|e| fail(spec_path(&e.path, w), e.message))
+        };
+        let grid_cols: Vec<usize> = self.columns.iter().enumerate().filter_map(|(i, c)| c.grid_axis.map(|_| i)).collect();
+        for w in 0..self.scenarios.len() {
+            if combos <= FULL_CHECK_LIMIT {
+                for cell in 0..self.n_cells() {
+                    let vals = self.cell_values(cell);
+                    let cv: Vec<(usize, f64)> = grid_cols.iter().copied().zip(vals).collect();
+                    check(w, &cv)?;
+                }
+            } else {
+                check(w, &[])?;
+                for (&ci, axis) in grid_cols.iter().zip(&self.axes) {
+                    for &v in axis {
+                        check(w, &[(ci, v)])?;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The resolved spec the plan was built from.
+    #[must_use]
+    pub fn spec(&self) -> &CampaignSpec {
+        &self.spec
+    }
+
+    /// Monte Carlo samples per grid cell and wind scenario.
+    #[must_use]
+    pub fn n_samples(&self) -> u64 {
+        self.spec.runs
+    }
+
+    /// Number of grid cells (1 without a grid).
+    #[must_use]
+    pub fn n_cells(&self) -> u64 {
+        self.axes.iter().map(|a| a.len() as u64).product()
+    }
+
+    /// Number of wind scenarios.
+    #[must_use]
+    pub fn n_winds(&self) -> u64 {
+        self.scenarios.len() as u64
+    }
+
+    /// Total number of runs.
+    #[must_use]
+    pub fn total_runs(&self) -> u64 {
+        self.n_samples() * self.n_cells() * self.n_winds()
+    }
+
+    /// Runs per part file.
+    #[must_use]
+    pub fn chunk_runs(&self) -> u64 {
+        self.spec.output.chunk_runs
+    }
+
+    /// Number of chunks.
+    #[must_use]
+    pub fn n_chunks(&self) -> u64 {
+        self.total_runs().div_ceil(self.chunk_runs())
+    }
+
+    /// Run-index range `[start, end)` of chunk `k`.
+    #[must_use]
+    pub fn chunk_range(&self, k: u64) -> (u64, u64) {
+        let start = k * self.chunk_runs();
+        (start, (start + self.chunk_runs()).min(self.total_runs()))
+    }
+
+    /// Whether time histories are written.
+    #[must_use]
+    pub fn writes_trajectories(&self) -> bool {
+        self.trajectory_every_s.is_some()
+    }
+
+    /// The wind scenarios.
+    #[must_use]
+    pub fn scenarios(&self) -> &[Scenario] {
+        &self.scenarios
+    }
+
+    /// The parameter columns of the run table.
+    #[must_use]
+    pub fn columns(&self) -> &[ParamColumn] {
+        &self.columns
+    }
+
+    /// Grid axis values of cell `cell`, in axis order.
+    #[must_use]
+    pub fn cell_values(&self, cell: u64) -> Vec<f64> {
+        let mut rem = cell;
+        let mut out = vec![0.0; self.axes.len()];
+        for (i, a) in self.axes.iter().enumerate().rev() {
+            let n = a.len() as u64;
+            out[i] = a[(rem % n) as usize];
+            rem /= n;
+        }
+        out
+    }
+
+    /// Identity of run `run_index`.
+    #[must_use]
+    pub fn key(&self, run_index: u64) -> RunKey {
+        let nw = self.n_winds();
+        let per_sample = self.n_cells() * nw;
+        let r = run_index % per_sample;
+        RunKey { run_index, sample_index: run_index / per_sample, grid_cell: r / nw, wind_index: r % nw }
+    }
+
+    /// Describes run `run_index`: parameter values drawn from its streams, and its inputs.
+    #[must_use]
+    pub fn run(&self, run_index: u64) -> PlannedRun {
+        let key = self.key(run_index);
+        let cell = self.cell_values(key.grid_cell);
+        let mut doc = self.scenarios[key.wind_index as usize].doc.clone();
+        let mut params = Vec::with_capacity(self.columns.len());
+        let mut non_finite = None;
+        for c in &self.columns {
+            let Some(mut v) = c.path.get_f64(&doc) else {
+                params.push(None);
+                continue;
+            };
+            if let Some(a) = c.grid_axis {
+                v = cell[a];
+            }
+            if let Some((d, rule, stream)) = &c.dispersion {
+                let x = d.sample(&mut rng::stream(self.spec.seed, run_index, stream));
+                v = dist::apply(*rule, v, x);
+            }
+            params.push(Some(v));
+            match serde_json::Number::from_f64(v) {
+                Some(n) => c.path.set(&mut doc, Value::Number(n)).expect("the path exists in this document"),
+                None => non_finite = non_finite.or(Some(c.path.as_str())),
+            }
+        }
+        let inputs = match non_finite {
+            Some(p) => Err(Invalid { path: p.into(), message: "the drawn value is not finite".into() }),
+            None => serde_json::from_value::<RunDoc>(doc)
+                .map_err(|e| Invalid { path: "run".into(), message: e.to_string() })
+                .and_then(|d| resolve(&d, self.trajectory_every_s)),
+        };
+        PlannedRun { key, params, inputs }
+    }
+}
+
+/// The spec hash: BLAKE3 (key-derivation mode) of the canonical JSON of the resolved spec
+/// without `runs` and `description`, together with [`crate::MODEL_VERSION`]. Referenced files
+/// (the vehicle) are inlined in the resolved spec, so their contents are covered. Resuming is
+/// allowed exactly when the hashes agree.
+#[must_use]
+pub fn spec_hash(spec: &CampaignSpec) -> String {
+    let mut s = spec.clone();
+    s.runs = 0;
+    s.description = None;
+    let json = serde_json::to_vec(&s).expect("specs serialise");
+    let mut h = blake3::Hasher::new_derive_key("sortie campaign spec hash v1");
+    h.update(&crate::MODEL_VERSION.to_le_bytes());
+    h.update(&json);
+    h.finalize().to_hex().to_string()
+}
+
+#[cfg(test)]
+mod tests;

@@ -49,14 +49,8 @@ pub enum SpecError {
     },
 }
 
-fn is_default<T: Default + PartialEq>(v: &T) -> bool {
-    *v == T::default()
-}
 fn one() -> f64 {
     1.0
-}
-fn is_one(v: &f64) -> bool {
-    *v == 1.0
 }
 fn schema_v1() -> u32 {
     1
@@ -144,12 +138,12 @@ pub struct VehicleSpec {
     /// Mass without propellant.
     pub dry_mass_kg: f64,
     /// Propellant mass, expended in proportion to the delivered impulse.
-    #[serde(default, skip_serializing_if = "is_default")]
+    #[serde(default)]
     pub propellant_mass_kg: f64,
     /// Drag coefficient table against Mach number.
     pub drag: DragSpec,
     /// Multiplier of the drag coefficient (for dispersions).
-    #[serde(default = "one", skip_serializing_if = "is_one")]
+    #[serde(default = "one")]
     pub cd_scale: f64,
     /// Rocket motor, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -175,10 +169,10 @@ pub struct MotorSpec {
     /// Thrust at those times; zero after the last time.
     pub thrust_n: Vec<f64>,
     /// Multiplier of the total impulse (thrust scaled at the same burn time).
-    #[serde(default = "one", skip_serializing_if = "is_one")]
+    #[serde(default = "one")]
     pub impulse_scale: f64,
     /// Multiplier of the burn time (thrust divided by it, so the impulse is unchanged).
-    #[serde(default = "one", skip_serializing_if = "is_one")]
+    #[serde(default = "one")]
     pub burn_time_scale: f64,
 }
 
@@ -205,7 +199,7 @@ pub struct LaunchSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vel_ned_mps: Option<[f64; 3]>,
     /// Launch rail length: motion is constrained to the launch direction until this distance.
-    #[serde(default, skip_serializing_if = "is_default")]
+    #[serde(default)]
     pub rail_length_m: f64,
 }
 
@@ -355,7 +349,7 @@ pub struct DispersionSpec {
     /// Parameter path, e.g. `vehicle.dry_mass_kg`.
     pub param: String,
     /// How the draw combines with the nominal value.
-    #[serde(default, skip_serializing_if = "is_default")]
+    #[serde(default)]
     pub apply: Apply,
     /// Normal distribution.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -463,7 +457,7 @@ pub struct TerminationSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ground_alt_m: Option<f64>,
     /// End the run at apogee.
-    #[serde(default, skip_serializing_if = "is_default")]
+    #[serde(default)]
     pub at_apogee: bool,
     /// End the run (successfully) at this time.
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -1,0 +1,230 @@
+//! Validation of one run document into simulation inputs in SI units.
+//!
+//! Every check names the path of the offending value in the run document (`vehicle.*`,
+//! `launch.*`, `wind.*`, ...); the planner maps `wind.*` back to `winds[i].*` for errors in
+//! the campaign file. The same function validates the nominal documents at plan time and every
+//! dispersed document at run time, where a violation (say a dispersed mass below zero) makes
+//! that run a failed row rather than aborting the campaign.
+
+use crate::atmosphere::Us1976;
+use crate::sim::{Gravity, Launch, Motor, RunInputs, Termination, Vehicle, wgs84_normal_gravity_mps2};
+use crate::spec::{GravityModel, RunDoc, WindKind, WindSpec};
+use crate::table::Table1;
+use crate::wind::{MeanWind, dir_to_ned};
+use std::fmt;
+
+/// An invalid value: where and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Invalid {
+    /// Path in the run document.
+    pub path: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for Invalid {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.path, self.message)
+    }
+}
+
+fn bad<T>(path: &str, message: impl Into<String>) -> Result<T, Invalid> {
+    Err(Invalid { path: path.into(), message: message.into() })
+}
+
+fn check(path: &str, v: f64, ok: bool, rule: &str) -> Result<f64, Invalid> {
+    if !v.is_finite() {
+        return bad(path, format!("must be finite (got {v})"));
+    }
+    if !ok {
+        return bad(path, format!("must be {rule} (got {v})"));
+    }
+    Ok(v)
+}
+
+fn positive(path: &str, v: f64) -> Result<f64, Invalid> {
+    check(path, v, v > 0.0, "> 0")
+}
+
+fn non_negative(path: &str, v: f64) -> Result<f64, Invalid> {
+    check(path, v, v >= 0.0, ">= 0")
+}
+
+fn table(path: &str, x: &[f64], y: &[f64], xname: &str) -> Result<Table1, Invalid> {
+    Table1::new(x.to_vec(), y.to_vec()).map_err(|e| Invalid { path: format!("{path}.{xname}"), message: e.to_string() })
+}
+
+/// Resolves a run document into simulation inputs.
+pub fn resolve(doc: &RunDoc, trajectory_every_s: Option<f64>) -> Result<RunInputs, Invalid> {
+    let vehicle = resolve_vehicle(doc)?;
+    let launch = resolve_launch(doc)?;
+    let g = &doc.gravity;
+    let g0 = match g.g0_mps2 {
+        Some(v) => positive("gravity.g0_mps2", v)?,
+        None => wgs84_normal_gravity_mps2(launch.lat_rad),
+    };
+    let gravity = match g.model {
+        GravityModel::Constant => Gravity::Constant { g_mps2: g0 },
+        GravityModel::InverseSquare => Gravity::InverseSquare { g0_mps2: g0 },
+    };
+    let dt = check(
+        "atmosphere.temperature_offset_k",
+        doc.atmosphere.temperature_offset_k,
+        doc.atmosphere.temperature_offset_k > -180.0,
+        "> -180 K (temperature must stay positive)",
+    )?;
+    let atmosphere = Us1976 { temperature_offset_k: dt };
+    let wind = resolve_wind(&doc.wind)?;
+    let i = &doc.integrator;
+    let dt_s = positive("integrator.dt_s", i.dt_s)?;
+    let max_time_s = positive("integrator.max_time_s", i.max_time_s)?;
+    if dt_s > max_time_s {
+        return bad("integrator.dt_s", format!("must not exceed max_time_s ({dt_s} > {max_time_s})"));
+    }
+    let t = &doc.termination;
+    let ground_alt_m = match t.ground_alt_m {
+        Some(v) => check("termination.ground_alt_m", v, v <= launch.alt_m, "<= launch.alt_m (the site is below it)")?,
+        None => launch.alt_m,
+    };
+    let time_s = t.time_s.map(|v| positive("termination.time_s", v)).transpose()?;
+    Ok(RunInputs {
+        vehicle,
+        launch,
+        atmosphere,
+        gravity,
+        wind,
+        dt_s,
+        max_time_s,
+        termination: Termination { ground_alt_m, at_apogee: t.at_apogee, time_s },
+        trajectory_every_s,
+    })
+}
+
+fn resolve_vehicle(doc: &RunDoc) -> Result<Vehicle, Invalid> {
+    let v = &doc.vehicle;
+    let ref_area_m2 = match (v.reference_diameter_m, v.reference_area_m2) {
+        (Some(d), None) => std::f64::consts::PI * positive("vehicle.reference_diameter_m", d)?.powi(2) / 4.0,
+        (None, Some(a)) => positive("vehicle.reference_area_m2", a)?,
+        _ => return bad("vehicle", "give exactly one of reference_diameter_m and reference_area_m2"),
+    };
+    let cd = table("vehicle.drag", &v.drag.mach, &v.drag.cd, "mach")?;
+    if let Some(i) = cd.y().iter().position(|c| *c < 0.0) {
+        return bad(&format!("vehicle.drag.cd[{i}]"), "drag coefficients must be >= 0");
+    }
+    if let Some(m) = cd.x().first().filter(|m| **m < 0.0) {
+        return bad("vehicle.drag.mach[0]", format!("Mach numbers must be >= 0 (got {m})"));
+    }
+    let motor = match &v.motor {
+        None => None,
+        Some(m) => {
+            let thrust_n = table("vehicle.motor", &m.t_s, &m.thrust_n, "t_s")?;
+            if thrust_n.x()[0] < 0.0 {
+                return bad("vehicle.motor.t_s[0]", "times start at ignition, t >= 0");
+            }
+            if let Some(i) = thrust_n.y().iter().position(|f| *f < 0.0) {
+                return bad(&format!("vehicle.motor.thrust_n[{i}]"), "thrust must be >= 0");
+            }
+            let table_impulse_ns = thrust_n.integral_to(f64::INFINITY);
+            if table_impulse_ns <= 0.0 {
+                return bad("vehicle.motor.thrust_n", "the total impulse must be > 0");
+            }
+            Some(Motor {
+                thrust_n,
+                impulse_scale: positive("vehicle.motor.impulse_scale", m.impulse_scale)?,
+                burn_time_scale: positive("vehicle.motor.burn_time_scale", m.burn_time_scale)?,
+                table_impulse_ns,
+            })
+        }
+    };
+    Ok(Vehicle {
+        ref_area_m2,
+        dry_mass_kg: positive("vehicle.dry_mass_kg", v.dry_mass_kg)?,
+        propellant_mass_kg: non_negative("vehicle.propellant_mass_kg", v.propellant_mass_kg)?,
+        cd,
+        cd_scale: non_negative("vehicle.cd_scale", v.cd_scale)?,
+        motor,
+    })
+}
+
+fn resolve_launch(doc: &RunDoc) -> Result<Launch, Invalid> {
+    let l = &doc.launch;
+    let lat = check("launch.lat_deg", l.lat_deg, l.lat_deg.abs() <= 90.0, "in [-90, 90]")?;
+    let lon = check("launch.lon_deg", l.lon_deg, l.lon_deg.abs() <= 360.0, "in [-360, 360]")?;
+    let alt_m = check("launch.alt_m", l.alt_m, l.alt_m > -1_000.0 && l.alt_m < 86_000.0, "in (-1000, 86000)")?;
+    let rail_length_m = non_negative("launch.rail_length_m", l.rail_length_m)?;
+    let (vel_ned_mps, dir_ned, azimuth_rad) = match (l.speed_mps, l.elevation_deg, l.azimuth_deg, l.vel_ned_mps) {
+        (Some(speed), Some(el), Some(az), None) => {
+            let speed = non_negative("launch.speed_mps", speed)?;
+            let el = check("launch.elevation_deg", el, el.abs() <= 90.0, "in [-90, 90]")?.to_radians();
+            let az = check("launch.azimuth_deg", az, true, "")?.to_radians();
+            let dir = [el.cos() * az.cos(), el.cos() * az.sin(), -el.sin()];
+            ([speed * dir[0], speed * dir[1], speed * dir[2]], dir, az)
+        }
+        (None, None, None, Some(v)) => {
+            for (i, c) in v.iter().enumerate() {
+                check(&format!("launch.vel_ned_mps[{i}]"), *c, true, "")?;
+            }
+            let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            if speed == 0.0 {
+                return bad(
+                    "launch.vel_ned_mps",
+                    "a zero velocity gives no launch direction; use speed_mps, elevation_deg and azimuth_deg",
+                );
+            }
+            (v, [v[0] / speed, v[1] / speed, v[2] / speed], v[1].atan2(v[0]))
+        }
+        _ => return bad("launch", "give either speed_mps, elevation_deg and azimuth_deg, or vel_ned_mps"),
+    };
+    Ok(Launch {
+        lat_rad: lat.to_radians(),
+        lon_rad: lon.to_radians(),
+        alt_m,
+        vel_ned_mps,
+        dir_ned,
+        azimuth_rad,
+        rail_length_m,
+    })
+}
+
+fn resolve_wind(w: &WindSpec) -> Result<MeanWind, Invalid> {
+    let fields = [
+        ("speed_mps", w.speed_mps),
+        ("from_deg", w.from_deg),
+        ("ref_height_m", w.ref_height_m),
+        ("exponent", w.exponent),
+        ("cap_height_m", w.cap_height_m),
+    ];
+    let (required, optional): (&[&str], &[&str]) = match w.kind {
+        WindKind::None => (&[], &[]),
+        WindKind::Constant => (&["speed_mps", "from_deg"], &[]),
+        WindKind::PowerLaw => (&["speed_mps", "from_deg", "ref_height_m", "exponent"], &["cap_height_m"]),
+    };
+    for (name, value) in fields {
+        let path = format!("wind.{name}");
+        match value {
+            Some(_) if !required.contains(&name) && !optional.contains(&name) => {
+                return bad(&path, format!("is not used by wind kind {:?}", w.kind));
+            }
+            None if required.contains(&name) => return bad(&path, format!("is required by wind kind {:?}", w.kind)),
+            _ => {}
+        }
+    }
+    Ok(match w.kind {
+        WindKind::None => MeanWind::None,
+        WindKind::Constant => {
+            let speed = non_negative("wind.speed_mps", w.speed_mps.unwrap_or_default())?;
+            let d = dir_to_ned(check("wind.from_deg", w.from_deg.unwrap_or_default(), true, "")?.to_radians());
+            MeanWind::Constant { vel_ned_mps: [speed * d[0], speed * d[1], 0.0] }
+        }
+        WindKind::PowerLaw => MeanWind::PowerLaw {
+            dir_to_ned: dir_to_ned(check("wind.from_deg", w.from_deg.unwrap_or_default(), true, "")?.to_radians()),
+            speed_mps: non_negative("wind.speed_mps", w.speed_mps.unwrap_or_default())?,
+            ref_height_m: positive("wind.ref_height_m", w.ref_height_m.unwrap_or_default())?,
+            exponent: non_negative("wind.exponent", w.exponent.unwrap_or_default())?,
+            cap_height_m: match w.cap_height_m {
+                Some(c) => positive("wind.cap_height_m", c)?,
+                None => f64::INFINITY,
+            },
+        },
+    })
+}
