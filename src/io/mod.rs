@@ -1,1 +1,105 @@
+//! The I/O layer: loading campaign files, the results directory (manifest, lock, staging,
+//! resume) and Parquet output.
+//!
+//! Results directory layout:
+//!
+//! ```text
+//! DIR/
+//!   runs/part-000000.parquet ...          one row per run (a Parquet dataset folder)
+//!   trajectories/part-000000.parquet ...  time histories in long format, when requested
+//!   spec.json        the resolved spec (defaults applied, vehicle file inlined) and its hash
+//!   campaign.yaml    the campaign file as given, for reference
+//!   manifest.jsonl   append-only, one line per committed chunk, fsynced
+//!   .lock            held by the running process
+//!   staging/         part files being written (never read by a dataset reader)
+//! ```
+//!
+//! Only finished Parquet files ever appear under `runs/` and `trajectories/`: a part is
+//! written into `staging/`, fsynced, then renamed into place (the commit point) and its
+//! directory fsynced; the manifest line follows. A crash between rename and manifest leaves a
+//! complete file that the resumed campaign rewrites with identical bytes.
 
+pub mod load;
+pub mod parquet;
+pub mod store;
+
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// An I/O-layer error.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum IoError {
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    File {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// A campaign or vehicle document is invalid.
+    #[error(transparent)]
+    Spec(#[from] crate::spec::SpecError),
+    /// The campaign does not validate.
+    #[error("{origin}: {source}")]
+    Plan {
+        /// The campaign file.
+        origin: String,
+        /// The validation error.
+        source: crate::plan::PlanError,
+    },
+    /// Parquet encoding failed.
+    #[error("writing {path}: {message}")]
+    Parquet {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        message: String,
+    },
+    /// Another process holds the directory's lock.
+    #[error("{0} is in use by another sortie process (lock held on .lock); one runner per results directory")]
+    Locked(PathBuf),
+    /// The directory holds results of a different campaign.
+    #[error(
+        "{dir} holds results of a different campaign spec (hash {old:.12} there, {new:.12} now); only `runs` may change \
+         between resumes. Use another --out directory, or --restart to discard the old results"
+    )]
+    SpecChanged {
+        /// The directory.
+        dir: PathBuf,
+        /// Hash on disk.
+        old: String,
+        /// Hash of the spec given.
+        new: String,
+    },
+    /// `runs` was lowered below what the directory already holds.
+    #[error(
+        "{dir} was planned with runs = {old}; lowering it to {new} would leave extra rows. Use --restart"
+    )]
+    Shrink {
+        /// The directory.
+        dir: PathBuf,
+        /// Runs on disk.
+        old: u64,
+        /// Runs given.
+        new: u64,
+    },
+    /// The directory is not a sortie results directory.
+    #[error("{0} is not a sortie results directory (no spec.json)")]
+    NotResults(PathBuf),
+    /// A state file is malformed.
+    #[error("{path}: {message}")]
+    Corrupt {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// Wraps an `std::io::Error` with its path.
+pub(crate) fn file_err(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> IoError {
+    let path = path.into();
+    move |source| IoError::File { path, source }
+}

@@ -229,7 +229,8 @@ mod tests {
         assert!(m.abs() < 0.02 && (s - 0.2911f64.sqrt()).abs() < 0.01, "{m} {s}");
         assert!(lo >= -1.0 && hi <= 1.0);
         // Narrow window: the uniform-proposal branch, same bounds.
-        let (_, _, lo, hi) = moments(Dist::TruncatedNormal { mean: 0.0, std: 1.0, min: 2.0, max: 2.5 }, 2_000);
+        let (_, _, lo, hi) =
+            moments(Dist::TruncatedNormal { mean: 0.0, std: 1.0, min: 2.0, max: 2.5 }, 2_000);
         assert!(lo >= 2.0 && hi <= 2.5);
     }
 

@@ -133,7 +133,7 @@ fn axis_values(i: usize, a: &GridAxisSpec) -> Result<Vec<f64>, PlanError> {
             return err(at("range.step"), "must be non-zero and point from start toward stop");
         }
         let n = ((r.stop - r.start) / r.step * (1.0 + 1e-12)).floor();
-        if !(n < 1e6) {
+        if n.is_nan() || n >= 1e6 {
             return err(at("range"), "gives more than 1000000 values");
         }
         (0..=n as u64).map(|k| r.start + r.step * k as f64).collect()
@@ -166,10 +166,16 @@ impl Plan {
     /// Validates a resolved spec and builds the plan.
     pub fn new(spec: CampaignSpec) -> Result<Plan, PlanError> {
         if spec.schema_version != 1 {
-            return err("schema_version", format!("only schema version 1 exists (got {})", spec.schema_version));
+            return err(
+                "schema_version",
+                format!("only schema version 1 exists (got {})", spec.schema_version),
+            );
         }
         if !safe_name(&spec.name) {
-            return err("name", "must be 1-128 characters of letters, digits, '_', '-' or '.', not starting with '.'");
+            return err(
+                "name",
+                "must be 1-128 characters of letters, digits, '_', '-' or '.', not starting with '.'",
+            );
         }
         if spec.runs == 0 {
             return err("runs", "must be >= 1");
@@ -199,7 +205,10 @@ impl Plan {
         let mut scenarios = Vec::new();
         for (i, w) in spec.winds.iter().enumerate() {
             if !safe_name(&w.name) {
-                return err(format!("winds[{i}].name"), "must be 1-128 characters of letters, digits, '_', '-' or '.'");
+                return err(
+                    format!("winds[{i}].name"),
+                    "must be 1-128 characters of letters, digits, '_', '-' or '.'",
+                );
             }
             if spec.winds[..i].iter().any(|o| o.name == w.name) {
                 return err(format!("winds[{i}].name"), format!("duplicate wind scenario name `{}`", w.name));
@@ -213,7 +222,8 @@ impl Plan {
                 integrator: spec.integrator.clone(),
                 termination: spec.termination.clone(),
             };
-            let doc = serde_json::to_value(&doc).map_err(|e| PlanError { path: "".into(), message: e.to_string() })?;
+            let doc = serde_json::to_value(&doc)
+                .map_err(|e| PlanError { path: "".into(), message: e.to_string() })?;
             scenarios.push(Scenario { name: w.name.clone(), doc });
         }
 
@@ -240,12 +250,18 @@ impl Plan {
                 return err(format!("grid[{i}].param"), format!("`{}` is already a grid axis", a.param));
             }
             axes.push(axis_values(i, a)?);
-            columns.push(ParamColumn { column: path.column_name(), path, grid_axis: Some(i), dispersion: None });
+            columns.push(ParamColumn {
+                column: path.column_name(),
+                path,
+                grid_axis: Some(i),
+                dispersion: None,
+            });
         }
         for (i, d) in spec.dispersions.iter().enumerate() {
             let at = format!("dispersions[{i}]");
             let path = parse_param(format!("{at}.param"), &d.param)?;
-            let dist = Dist::from_spec(d).map_err(|(p, m)| PlanError { path: format!("{at}.{p}"), message: m })?;
+            let dist =
+                Dist::from_spec(d).map_err(|(p, m)| PlanError { path: format!("{at}.{p}"), message: m })?;
             let stream = format!("dispersion:{}", path.as_str());
             match columns.iter_mut().find(|c| c.path == path) {
                 Some(c) if c.dispersion.is_some() => {
@@ -262,7 +278,10 @@ impl Plan {
         }
         for (i, c) in columns.iter().enumerate() {
             if let Some(o) = columns[..i].iter().find(|o| o.column == c.column) {
-                return err("grid", format!("parameters `{}` and `{}` map to one column name", o.path, c.path));
+                return err(
+                    "grid",
+                    format!("parameters `{}` and `{}` map to one column name", o.path, c.path),
+                );
             }
         }
         let n_cells = axes.iter().try_fold(1u64, |acc, a| acc.checked_mul(a.len() as u64));
@@ -301,9 +320,12 @@ impl Plan {
             };
             let doc: RunDoc =
                 serde_json::from_value(doc).map_err(|e| fail(format!("winds[{w}]"), e.to_string()))?;
-            resolve(&doc, self.trajectory_every_s).map(|_| ()).map_err(|e| fail(spec_path(&e.path, w), e.message))
+            resolve(&doc, self.trajectory_every_s)
+                .map(|_| ())
+                .map_err(|e| fail(spec_path(&e.path, w), e.message))
         };
-        let grid_cols: Vec<usize> = self.columns.iter().enumerate().filter_map(|(i, c)| c.grid_axis.map(|_| i)).collect();
+        let grid_cols: Vec<usize> =
+            self.columns.iter().enumerate().filter_map(|(i, c)| c.grid_axis.map(|_| i)).collect();
         for w in 0..self.scenarios.len() {
             if combos <= FULL_CHECK_LIMIT {
                 for cell in 0..self.n_cells() {

@@ -51,7 +51,8 @@ fn non_negative(path: &str, v: f64) -> Result<f64, Invalid> {
 }
 
 fn table(path: &str, x: &[f64], y: &[f64], xname: &str) -> Result<Table1, Invalid> {
-    Table1::new(x.to_vec(), y.to_vec()).map_err(|e| Invalid { path: format!("{path}.{xname}"), message: e.to_string() })
+    Table1::new(x.to_vec(), y.to_vec())
+        .map_err(|e| Invalid { path: format!("{path}.{xname}"), message: e.to_string() })
 }
 
 /// Resolves a run document into simulation inputs.
@@ -83,7 +84,9 @@ pub fn resolve(doc: &RunDoc, trajectory_every_s: Option<f64>) -> Result<RunInput
     }
     let t = &doc.termination;
     let ground_alt_m = match t.ground_alt_m {
-        Some(v) => check("termination.ground_alt_m", v, v <= launch.alt_m, "<= launch.alt_m (the site is below it)")?,
+        Some(v) => {
+            check("termination.ground_alt_m", v, v <= launch.alt_m, "<= launch.alt_m (the site is below it)")?
+        }
         None => launch.alt_m,
     };
     let time_s = t.time_s.map(|v| positive("termination.time_s", v)).transpose()?;
@@ -150,9 +153,15 @@ fn resolve_launch(doc: &RunDoc) -> Result<Launch, Invalid> {
     let l = &doc.launch;
     let lat = check("launch.lat_deg", l.lat_deg, l.lat_deg.abs() <= 90.0, "in [-90, 90]")?;
     let lon = check("launch.lon_deg", l.lon_deg, l.lon_deg.abs() <= 360.0, "in [-360, 360]")?;
-    let alt_m = check("launch.alt_m", l.alt_m, l.alt_m > -1_000.0 && l.alt_m < 86_000.0, "in (-1000, 86000)")?;
+    let alt_m =
+        check("launch.alt_m", l.alt_m, l.alt_m > -1_000.0 && l.alt_m < 86_000.0, "in (-1000, 86000)")?;
     let rail_length_m = non_negative("launch.rail_length_m", l.rail_length_m)?;
-    let (vel_ned_mps, dir_ned, azimuth_rad) = match (l.speed_mps, l.elevation_deg, l.azimuth_deg, l.vel_ned_mps) {
+    let (vel_ned_mps, dir_ned, azimuth_rad) = match (
+        l.speed_mps,
+        l.elevation_deg,
+        l.azimuth_deg,
+        l.vel_ned_mps,
+    ) {
         (Some(speed), Some(el), Some(az), None) => {
             let speed = non_negative("launch.speed_mps", speed)?;
             let el = check("launch.elevation_deg", el, el.abs() <= 90.0, "in [-90, 90]")?.to_radians();
@@ -205,7 +214,9 @@ fn resolve_wind(w: &WindSpec) -> Result<MeanWind, Invalid> {
             Some(_) if !required.contains(&name) && !optional.contains(&name) => {
                 return bad(&path, format!("is not used by wind kind {:?}", w.kind));
             }
-            None if required.contains(&name) => return bad(&path, format!("is required by wind kind {:?}", w.kind)),
+            None if required.contains(&name) => {
+                return bad(&path, format!("is required by wind kind {:?}", w.kind));
+            }
             _ => {}
         }
     }
@@ -213,11 +224,14 @@ fn resolve_wind(w: &WindSpec) -> Result<MeanWind, Invalid> {
         WindKind::None => MeanWind::None,
         WindKind::Constant => {
             let speed = non_negative("wind.speed_mps", w.speed_mps.unwrap_or_default())?;
-            let d = dir_to_ned(check("wind.from_deg", w.from_deg.unwrap_or_default(), true, "")?.to_radians());
+            let d =
+                dir_to_ned(check("wind.from_deg", w.from_deg.unwrap_or_default(), true, "")?.to_radians());
             MeanWind::Constant { vel_ned_mps: [speed * d[0], speed * d[1], 0.0] }
         }
         WindKind::PowerLaw => MeanWind::PowerLaw {
-            dir_to_ned: dir_to_ned(check("wind.from_deg", w.from_deg.unwrap_or_default(), true, "")?.to_radians()),
+            dir_to_ned: dir_to_ned(
+                check("wind.from_deg", w.from_deg.unwrap_or_default(), true, "")?.to_radians(),
+            ),
             speed_mps: non_negative("wind.speed_mps", w.speed_mps.unwrap_or_default())?,
             ref_height_m: positive("wind.ref_height_m", w.ref_height_m.unwrap_or_default())?,
             exponent: non_negative("wind.exponent", w.exponent.unwrap_or_default())?,

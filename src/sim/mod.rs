@@ -202,7 +202,7 @@ impl EndEvent {
 }
 
 /// Names of the summary metric columns, in the order of [`Summary::values`].
-pub const SUMMARY_COLUMNS: [&str; 23] = [
+pub const SUMMARY_COLUMNS: [&str; 22] = [
     "flight_time_s",
     "apogee_alt_m",
     "apogee_t_s",
@@ -225,7 +225,6 @@ pub const SUMMARY_COLUMNS: [&str; 23] = [
     "max_mach",
     "max_qbar_pa",
     "max_accel_mps2",
-    "steps",
 ];
 
 /// Summary metrics of one run. `None` where a metric does not apply (no impact when the run
@@ -283,9 +282,10 @@ pub struct Summary {
 }
 
 impl Summary {
-    /// Metric values in the order of [`SUMMARY_COLUMNS`].
+    /// Metric values in the order of [`SUMMARY_COLUMNS`] (`steps` and `end_event` are
+    /// columns of their own).
     #[must_use]
-    pub fn values(&self) -> [Option<f64>; 23] {
+    pub fn values(&self) -> [Option<f64>; 22] {
         [
             Some(self.flight_time_s),
             Some(self.apogee_alt_m),
@@ -309,7 +309,6 @@ impl Summary {
             Some(self.max_mach),
             Some(self.max_qbar_pa),
             Some(self.max_accel_mps2),
-            Some(self.steps as f64),
         ]
     }
 }
