@@ -1,1 +1,10 @@
-//! Integration tests.
+//! The integration-test binary: end-to-end CLI tests in temporary directories, resume and
+//! reproducibility invariants, verification against closed-form and published results, and
+//! the Python interop check.
+
+mod util;
+
+mod cli;
+mod interop;
+mod resume;
+mod verification;

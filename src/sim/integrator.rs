@@ -67,7 +67,9 @@ impl StepSpan {
         let h10 = s3 - 2.0 * s2 + s;
         let h01 = -2.0 * s3 + 3.0 * s2;
         let h11 = s3 - s2;
-        std::array::from_fn(|i| h00 * self.y0[i] + h10 * h * self.f0[i] + h01 * self.y1[i] + h11 * h * self.f1[i])
+        std::array::from_fn(|i| {
+            h00 * self.y0[i] + h10 * h * self.f0[i] + h01 * self.y1[i] + h11 * h * self.f1[i]
+        })
     }
 
     /// Time in [t0, t1] at which `g(state)` crosses zero, given g(y0) and g(y1) of opposite
