@@ -26,6 +26,8 @@ pub enum TableError {
 pub struct Table1 {
     x: Vec<f64>,
     y: Vec<f64>,
+    /// Integral of the interpolant from x[0] to x[i].
+    cumulative: Vec<f64>,
 }
 
 impl Table1 {
@@ -47,7 +49,11 @@ impl Table1 {
                 return Err(TableError::NotIncreasing(i, x[i - 1], x[i]));
             }
         }
-        Ok(Self { x, y })
+        let mut cumulative = vec![0.0; x.len()];
+        for i in 1..x.len() {
+            cumulative[i] = cumulative[i - 1] + 0.5 * (y[i - 1] + y[i]) * (x[i] - x[i - 1]);
+        }
+        Ok(Self { x, y, cumulative })
     }
 
     /// Abscissa values.
@@ -93,18 +99,13 @@ impl Table1 {
         if x <= self.x[0] {
             return 0.0;
         }
-        let mut sum = 0.0;
-        for i in 0..n - 1 {
-            let (x0, x1) = (self.x[i], self.x[i + 1]);
-            if x >= x1 {
-                sum += 0.5 * (self.y[i] + self.y[i + 1]) * (x1 - x0);
-            } else {
-                let yx = self.y[i] + (x - x0) / (x1 - x0) * (self.y[i + 1] - self.y[i]);
-                sum += 0.5 * (self.y[i] + yx) * (x - x0);
-                break;
-            }
+        if x >= self.x[n - 1] {
+            return self.cumulative[n - 1];
         }
-        sum
+        let i = self.segment(x);
+        let (x0, x1) = (self.x[i], self.x[i + 1]);
+        let yx = self.y[i] + (x - x0) / (x1 - x0) * (self.y[i + 1] - self.y[i]);
+        self.cumulative[i] + 0.5 * (self.y[i] + yx) * (x - x0)
     }
 }
 

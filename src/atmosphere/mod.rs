@@ -98,7 +98,7 @@ impl Us1976 {
             pressure_pa: p,
             density_kgpm3: p / (R_AIR_J_PER_KG_K * t),
             speed_of_sound_mps: (GAMMA * R_AIR_J_PER_KG_K * t).sqrt(),
-            viscosity_pa_s: 1.458e-6 * t.powf(1.5) / (t + 110.4),
+            viscosity_pa_s: 1.458e-6 * t * t.sqrt() / (t + 110.4),
         }
     }
 }
