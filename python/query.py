@@ -26,24 +26,13 @@ def section(title):
     print(f"\n== {title}")
 
 
-def main(d: Path) -> None:
-    runs_glob = f"{d}/runs/*.parquet"
-
-    # Campaign metadata is stored in every part file's key-value metadata.
-    first = sorted((d / "runs").glob("*.parquet"))[0]
-    meta = {k.decode(): v.decode() for k, v in pq.read_metadata(first).metadata.items() if k.startswith(b"sortie.")}
-    print(f"campaign {meta['sortie.campaign']}, seed {meta['sortie.seed']}, spec hash {meta['sortie.spec_hash'][:12]}")
-
-    # --- polars -----------------------------------------------------------------------------
-    runs = pl.read_parquet(runs_glob)
-
-    section("runs by wind scenario and status (polars)")
-    print(runs.group_by("wind_scenario", "status").len().sort("wind_scenario", "status"))
-
+def impact_dispersion(runs: pl.DataFrame) -> None:
     section("impact dispersion of ok ground-impact runs, per wind scenario (polars + numpy)")
     impacts = runs.filter((pl.col("status") == "ok") & pl.col("impact_e_m").is_not_null())
     rows = []
     for (scenario,), g in impacts.group_by("wind_scenario", maintain_order=True):
+        if g.height < 2:
+            continue  # a covariance needs at least two impacts
         en = g.select("impact_e_m", "impact_n_m").to_numpy()  # columns: east, north
         mean = en.mean(axis=0)
         cov = np.cov(en, rowvar=False)  # 2x2, order (E, N), m^2
@@ -73,6 +62,9 @@ def main(d: Path) -> None:
                 "cep50_m": cep50,
             }
         )
+    if not rows:
+        print("(no scenario has two or more ok runs that ended at the ground)")
+        return
     dispersion = pl.DataFrame(rows)
     apogee = (
         runs.filter(pl.col("status") == "ok")
@@ -85,6 +77,23 @@ def main(d: Path) -> None:
     table = dispersion.join(apogee, on="wind_scenario", how="left")
     with pl.Config(tbl_rows=-1, tbl_cols=-1, float_precision=1):
         print(table.transpose(include_header=True, header_name="metric", column_names="wind_scenario"))
+
+
+def main(d: Path) -> None:
+    runs_glob = f"{d}/runs/*.parquet"
+
+    # Campaign metadata is stored in every part file's key-value metadata.
+    first = sorted((d / "runs").glob("*.parquet"))[0]
+    meta = {k.decode(): v.decode() for k, v in pq.read_metadata(first).metadata.items() if k.startswith(b"sortie.")}
+    print(f"campaign {meta['sortie.campaign']}, seed {meta['sortie.seed']}, spec hash {meta['sortie.spec_hash'][:12]}")
+
+    # --- polars -----------------------------------------------------------------------------
+    runs = pl.read_parquet(runs_glob)
+
+    section("runs by wind scenario and status (polars)")
+    print(runs.group_by("wind_scenario", "status").len().sort("wind_scenario", "status"))
+
+    impact_dispersion(runs)
 
     # --- pandas -----------------------------------------------------------------------------
     section("mean impact range of ok runs (pandas)")

@@ -175,3 +175,43 @@ proptest! {
         same_datasets(&reference, &crashed);
     }
 }
+
+#[test]
+fn ctrl_c_stops_cleanly_and_a_rerun_resumes() {
+    let t = tempdir();
+    let c = campaign("quickstart.yaml");
+    let c = c.to_str().unwrap();
+    let mut args = vec!["run", c, "--set", "runs=1500", "--set", "output.chunk_runs=25", "--no-progress"];
+    args.extend(SMALL);
+    let with_out = |dir: &'static str| {
+        let mut a = args.clone();
+        a.extend(["--out", dir]);
+        a
+    };
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sortie"))
+        .args(with_out("int"))
+        .current_dir(t.path())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let manifest = t.path().join("int").join(MANIFEST_FILE);
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while std::fs::read_to_string(&manifest).map(|s| s.lines().count()).unwrap_or(0) < 2
+        && Instant::now() < deadline
+    {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("resume"));
+    let st: serde_json::Value =
+        serde_json::from_slice(&sortie_ok(t.path(), &["status", "int", "--json"]).stdout).unwrap();
+    assert!(st["pending"].as_u64().unwrap() > 0);
+    assert_eq!(std::fs::read_dir(t.path().join("int/staging")).unwrap().count(), 0, "staging left behind");
+    sortie_ok(t.path(), &with_out("int"));
+    sortie_ok(t.path(), &with_out("whole"));
+    same_datasets(&t.path().join("whole"), &t.path().join("int"));
+}
