@@ -11,6 +11,25 @@ use std::process::{Command, Stdio};
 use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
+/// Starts `sortie` with `args` in `cwd` and returns once `dir` has `chunks` committed chunks.
+fn spawn_until_chunks(cwd: &Path, args: &[&str], dir: &str, chunks: usize) -> std::process::Child {
+    let child = Command::new(env!("CARGO_BIN_EXE_sortie"))
+        .args(args)
+        .current_dir(cwd)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let manifest = cwd.join(dir).join(MANIFEST_FILE);
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while std::fs::read_to_string(&manifest).map(|s| s.lines().count()).unwrap_or(0) < chunks
+        && Instant::now() < deadline
+    {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child
+}
+
 fn same_datasets(a: &Path, b: &Path) {
     for d in ["runs", "trajectories"] {
         let (fa, fb) = (dataset_files(&a.join(d)), dataset_files(&b.join(d)));
@@ -35,22 +54,7 @@ fn killed_with_sigkill_and_resumed_equals_uninterrupted() {
     };
     sortie_ok(t.path(), &with_out("straight"));
 
-    let mut child = Command::new(env!("CARGO_BIN_EXE_sortie"))
-        .args(with_out("killed"))
-        .current_dir(t.path())
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let manifest = t.path().join("killed").join(MANIFEST_FILE);
-    let deadline = Instant::now() + Duration::from_secs(120);
-    loop {
-        let lines = std::fs::read_to_string(&manifest).map(|s| s.lines().count()).unwrap_or(0);
-        if lines >= 3 || Instant::now() > deadline {
-            break;
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    let mut child = spawn_until_chunks(t.path(), &with_out("killed"), "killed", 3);
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
     let st: serde_json::Value =
@@ -188,20 +192,7 @@ fn ctrl_c_stops_cleanly_and_a_rerun_resumes() {
         a.extend(["--out", dir]);
         a
     };
-    let mut child = Command::new(env!("CARGO_BIN_EXE_sortie"))
-        .args(with_out("int"))
-        .current_dir(t.path())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let manifest = t.path().join("int").join(MANIFEST_FILE);
-    let deadline = Instant::now() + Duration::from_secs(120);
-    while std::fs::read_to_string(&manifest).map(|s| s.lines().count()).unwrap_or(0) < 2
-        && Instant::now() < deadline
-    {
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    let child = spawn_until_chunks(t.path(), &with_out("int"), "int", 2);
     let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
     assert!(kill.success());
     let out = child.wait_with_output().unwrap();

@@ -47,7 +47,7 @@ integrator: { dt_s: 0.05, max_time_s: 200 }
 }
 
 /// The seed-003 projectile, ballistic case (Table 7), against the 2-D point-mass check of
-/// shared/reference/vehicles.md §1.9: 1197 m/s at burnout, apogee 15.6 km, range 40.6 km.
+/// the project's reference notes (vehicles, §1.9): 1197 m/s at burnout, apogee 15.6 km, range 40.6 km.
 /// Tolerances allow for the check's gravity model and its own step size (0.5 % on speed, 2 %
 /// on apogee and range).
 #[test]

@@ -7,8 +7,9 @@
 #
 # ASSUMPTION: the thrust curve (the paper's Fig. 2) is not in the text. We use a constant
 # 17.0 kN for 3.6 s (total impulse 61.2 kN s, Isp about 252 s), chosen so that the ballistic
-# case of Table 7 reaches the paper's peak speed of about 1200 m/s (shared/reference/vehicles.md
-# §1.9: 1197 m/s at burnout, apogee 15.6 km, range 40.6 km for a gravity turn from t = 0).
+# case of Table 7 reaches the paper's peak speed of about 1200 m/s (the project's 2-D
+# point-mass check of this assumption: 1197 m/s at burnout, apogee 15.6 km, range 40.6 km for a
+# gravity turn from t = 0; +500 N adds about 35 m/s and 1 km of apogee).
 # Propellant is expended in proportion to delivered impulse, i.e. linearly in time here.
 name: projectile_122mm
 description: 122 mm projectile of seed 003 as a point mass; constant 17 kN 3.6 s burn assumed

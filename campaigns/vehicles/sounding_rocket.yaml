@@ -3,8 +3,8 @@
 # This is an illustrative vehicle, not a real one: its numbers are chosen to be typical of a
 # high-power amateur or university sounding rocket. Drag: a zero-lift CD(M) curve of the usual
 # slender-body shape (flat subsonic, drag rise through M 0.9-1.1, decay as ~1/M supersonic).
-# Motor: a 3.2 s progressive-regressive solid motor of about 12.3 kN s (an "N" class impulse),
-# 6 kg of propellant (effective exhaust speed about 2050 m/s).
+# Motor: a 3.2 s regressive solid motor of 12.0 kN s (an "N" class impulse), 6 kg of
+# propellant (effective exhaust speed about 2000 m/s).
 name: sr100
 description: generic 100 mm single-stage sounding rocket (illustrative data)
 reference_diameter_m: 0.100

@@ -1,6 +1,6 @@
 # Verification: the ballistic (uncontrolled) case of seed 003 (Sahbon & Welcer 2024, Table 7)
-# with the 122 mm projectile as a point mass. Expected (shared/reference/vehicles.md §1.9, a
-# 2-D point-mass check with the same data, ISA and WGS-84 normal gravity at 52.18 deg):
+# with the 122 mm projectile as a point mass. Expected (the project's reference check: a 2-D
+# point mass with the same data, ISA, WGS-84 normal gravity at 52.18 deg, RK4 at 2 ms):
 # peak speed 1197 m/s at burnout (3.6 s), apogee 15.6 km, range 40.6 km; the paper's 6-DOF
 # gives about 1200 m/s, about 17 km and about 41 km.
 name: projectile_122mm_ballistic

@@ -1,7 +1,8 @@
 //! U.S. Standard Atmosphere 1976, 0 to 86 km geometric altitude.
 //!
 //! Source: *U.S. Standard Atmosphere, 1976* (NOAA-S/T 76-1562), the seven-layer model below
-//! 86 km. Constants and layer table as transcribed in `shared/reference/wind-atmosphere.md` §6:
+//! 86 km. Constants and layer table (base pressures as published, and as tabulated by the
+//! PDAS `atmos.f90` transcription of the standard as pressure ratios):
 //! g0 = 9.80665 m/s², R* = 8.31432 J/(mol K), M0 = 0.0289644 kg/mol, r0 = 6 356 766 m (the
 //! radius of the geopotential conversion), gamma = 1.4, Sutherland viscosity
 //! mu = 1.458e-6 T^1.5 / (T + 110.4).
@@ -111,8 +112,9 @@ mod tests {
         ((a - b) / b).abs()
     }
 
-    /// Reference values at geometric altitude, reference §6 (computed, and compared there with
-    /// the published PDAS/Carmichael US76 tables): (z_m, T_K, p_Pa, rho, a).
+    /// Reference values at geometric altitude: computed from the US76 equations by the project's
+    /// reference notes and agreeing with the published PDAS/Carmichael US76 tables (every
+    /// pressure within 7e-5 relative, T, rho and a within their rounding): (z_m, T_K, p_Pa, rho, a).
     const REFERENCE: [(f64, f64, f64, f64, f64); 9] = [
         (0.0, 288.150, 101_325.0, 1.22500, 340.29),
         (1_000.0, 281.651, 89_876.0, 1.11166, 336.43),

@@ -5,6 +5,14 @@
 //! 2 usage, spec or I/O error, 130 interrupted by Ctrl-C (finished runs are kept; run again to
 //! resume).
 
+/// Writes a line to stderr, ignoring failures (a closed pipe must not abort a campaign).
+macro_rules! note {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
 mod args;
 mod progress;
 
@@ -28,7 +36,7 @@ pub fn main() -> ExitCode {
     match dispatch(cli) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            note!("error: {e:#}");
             ExitCode::from(2)
         }
     }
@@ -183,15 +191,15 @@ fn run(
         if CANCEL.swap(true, Ordering::SeqCst) {
             std::process::exit(130);
         }
-        eprintln!("\nstopping: finishing the chunks in hand (Ctrl-C again to quit at once)");
+        note!("\nstopping: finishing the chunks in hand (Ctrl-C again to quit at once)");
     })
     .context("installing the Ctrl-C handler")?;
-    let progress = progress::CliProgress::new(bar && !quiet, log_interval_s);
+    let progress = progress::CliProgress::new(bar && !quiet, !quiet, log_interval_s);
     let report = exec::execute(plan, &mut store, Options { threads, cancel: &CANCEL }, &progress)?;
     progress.finish();
     let t = &report.timing;
     if !quiet {
-        eprintln!(
+        note!(
             "{}: {} of {} runs done ({} failed); {} executed now in {:.1} s ({:.0} runs/s, {} threads) -> {}",
             plan.spec().name,
             report.done,
@@ -205,7 +213,7 @@ fn run(
         );
     }
     if report.interrupted {
-        eprintln!("interrupted: run the same command again to resume");
+        note!("interrupted: run the same command again to resume");
         return Ok(ExitCode::from(130));
     }
     Ok(ExitCode::SUCCESS)
@@ -242,7 +250,7 @@ fn bench(loaded: &Loaded) -> Result<ExitCode> {
             t.wall_s,
             t.runs as f64 / t.wall_s,
             t.steps as f64 / t.wall_s,
-            t.sim_s / t.steps.max(1) as f64 * 1e9,
+            t.sim_ok_s / t.steps.max(1) as f64 * 1e9,
             100.0 * t.sim_s / capacity,
             100.0 * t.plan_s / capacity,
             t.write_s,

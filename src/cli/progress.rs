@@ -9,6 +9,7 @@ use std::time::{Duration, Instant};
 
 pub struct CliProgress {
     bar: Option<ProgressBar>,
+    log: bool,
     interval: Duration,
     start: Instant,
     planned: AtomicU64,
@@ -19,7 +20,7 @@ pub struct CliProgress {
 }
 
 impl CliProgress {
-    pub fn new(bar: bool, log_interval_s: f64) -> Self {
+    pub fn new(bar: bool, log: bool, log_interval_s: f64) -> Self {
         let bar = bar.then(|| {
             let b = ProgressBar::new(0);
             b.set_style(
@@ -33,6 +34,7 @@ impl CliProgress {
         let now = Instant::now();
         Self {
             bar,
+            log,
             interval: Duration::from_secs_f64(log_interval_s.max(0.1)),
             start: now,
             planned: AtomicU64::new(0),
@@ -57,7 +59,7 @@ impl CliProgress {
         let rate = done as f64 / el.max(1e-9);
         let left = planned.saturating_sub(base + done);
         let eta = if rate > 0.0 { format!("{:.0} s", left as f64 / rate) } else { "?".into() };
-        eprintln!(
+        note!(
             "progress: {} of {} runs done, {} failed, {:.0} runs/s, ETA {}",
             base + done,
             planned,
@@ -88,6 +90,9 @@ impl Progress for CliProgress {
             if !ok {
                 b.set_message(format!("{} failed", self.failed.load(Ordering::Relaxed)));
             }
+            return;
+        }
+        if !self.log {
             return;
         }
         let mut last = self.last_log.lock().expect("not poisoned");

@@ -59,6 +59,8 @@ pub struct Timing {
     pub plan_s: f64,
     /// Summed time spent in the simulation, s.
     pub sim_s: f64,
+    /// Summed simulation time of the successful runs (whose steps are counted), s.
+    pub sim_ok_s: f64,
     /// Time the writer spent encoding, writing and syncing, s.
     pub write_s: f64,
     /// Integration steps of the successful runs executed.
@@ -187,6 +189,9 @@ pub fn execute(
                 for t in results {
                     timing.plan_s += t.plan_ns as f64 * 1e-9;
                     timing.sim_s += t.sim_ns as f64 * 1e-9;
+                    if t.record.ok() {
+                        timing.sim_ok_s += t.sim_ns as f64 * 1e-9;
+                    }
                     timing.steps += t.steps;
                     timing.runs += 1;
                     records.push(t.record);

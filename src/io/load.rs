@@ -2,8 +2,9 @@
 //!
 //! `vehicle_file` is resolved relative to the directory of the campaign file. Its contents
 //! are inlined into the resolved spec (and `vehicle_file` cleared), so the spec hash covers
-//! the vehicle data, not its location. Overrides are applied after inlining, so
-//! `--set vehicle.dry_mass_kg=30` works for a vehicle given by file.
+//! the vehicle data, not its location. Overrides of `vehicle.*` are applied after inlining, so
+//! `--set vehicle.dry_mass_kg=30` works for a vehicle given by file; all others before, so
+//! `--set vehicle_file=...` picks another vehicle file.
 
 use super::{IoError, file_err};
 use crate::plan::Plan;
@@ -24,16 +25,20 @@ pub fn load_campaign(path: &Path, overrides: &[(String, String)]) -> Result<Load
     let origin = path.display().to_string();
     let source = std::fs::read_to_string(path).map_err(file_err(path))?;
     let mut spec: CampaignSpec = spec::parse(&source, &origin)?;
+    let is_vehicle = |k: &str| k == "vehicle" || k.starts_with("vehicle.") || k.starts_with("vehicle[");
+    for (k, v) in overrides.iter().filter(|(k, _)| !is_vehicle(k)) {
+        spec = spec::apply_override(&spec, k, v)?;
+    }
     if let Some(rel) = spec.vehicle_file.clone().filter(|_| spec.vehicle.is_none()) {
         let vpath = path.parent().unwrap_or(Path::new(".")).join(&rel);
         let vsrc = std::fs::read_to_string(&vpath).map_err(file_err(&vpath))?;
         spec.vehicle = Some(spec::parse_vehicle(&vsrc, &vpath.display().to_string())?);
         spec.vehicle_file = None;
     }
-    for (k, v) in overrides {
+    for (k, v) in overrides.iter().filter(|(k, _)| is_vehicle(k)) {
         spec = spec::apply_override(&spec, k, v)?;
     }
-    let plan = Plan::new(spec).map_err(|source| IoError::Plan { origin, source })?;
+    let plan = Plan::new(spec).map_err(|error| IoError::Plan { origin, error })?;
     Ok(Loaded { source, plan })
 }
 

@@ -31,7 +31,7 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum IoError {
     /// A file could not be read or written.
-    #[error("{path}: {source}")]
+    #[error("{path}")]
     File {
         /// The file.
         path: PathBuf,
@@ -42,12 +42,12 @@ pub enum IoError {
     #[error(transparent)]
     Spec(#[from] crate::spec::SpecError),
     /// The campaign does not validate.
-    #[error("{origin}: {source}")]
+    #[error("{origin}: {error}")]
     Plan {
         /// The campaign file.
         origin: String,
         /// The validation error.
-        source: crate::plan::PlanError,
+        error: crate::plan::PlanError,
     },
     /// Parquet encoding failed.
     #[error("writing {path}: {message}")]
@@ -62,8 +62,8 @@ pub enum IoError {
     Locked(PathBuf),
     /// The directory holds results of a different campaign.
     #[error(
-        "{dir} holds results of a different campaign spec (hash {old:.12} there, {new:.12} now); only `runs` may change \
-         between resumes. Use another --out directory, or --restart to discard the old results"
+        "{dir} holds results of a different campaign spec (hash {old:.12} there, {new:.12} now); only `runs` (and \
+         `description`) may change between resumes. Use another --out directory, or --restart to discard the old results"
     )]
     SpecChanged {
         /// The directory.

@@ -44,8 +44,10 @@ impl RunRecord {
 /// Unit of a column from its name's suffix, for field metadata.
 #[must_use]
 pub fn unit_of(column: &str) -> Option<&'static str> {
-    const SUFFIXES: [(&str, &str); 9] = [
+    const SUFFIXES: [(&str, &str); 11] = [
         ("_mps2", "m/s^2"),
+        ("_m2", "m^2"),
+        ("_k", "K"),
         ("_mps", "m/s"),
         ("_kgpm3", "kg/m^3"),
         ("_kg", "kg"),

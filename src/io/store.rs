@@ -2,7 +2,7 @@
 //! the resume decision.
 //!
 //! Resume protocol. `spec.json` holds the spec hash (see [`crate::plan::spec_hash`]; it covers
-//! everything but `runs`). Opening a directory whose hash differs is refused; a lower `runs`
+//! everything but `runs` and `description`). Opening a directory whose hash differs is refused; a lower `runs`
 //! is refused; a higher one extends the campaign. Chunk `k` covers run indices
 //! `[k C, min((k + 1) C, total))` for `C = output.chunk_runs`; it counts as done when the
 //! manifest has a line for it with the same hash and the same run range and its part files
@@ -349,7 +349,7 @@ pub struct Status {
 pub fn status(dir: &Path) -> Result<Status, IoError> {
     let sf = read_spec_file(dir)?.ok_or_else(|| IoError::NotResults(dir.to_path_buf()))?;
     let plan = Plan::new(sf.spec.clone())
-        .map_err(|source| IoError::Plan { origin: dir.join(SPEC_FILE).display().to_string(), source })?;
+        .map_err(|error| IoError::Plan { origin: dir.join(SPEC_FILE).display().to_string(), error })?;
     let (entries, _) = read_manifest(&dir.join(MANIFEST_FILE))?;
     let done = done_chunks(dir, &plan, &sf.spec_hash, &entries);
     let (n_done, failed) = done.values().fold((0, 0), |(d, f), e| (d + e.end - e.start, f + e.failed));

@@ -121,8 +121,11 @@ fn resolve_vehicle(doc: &RunDoc) -> Result<Vehicle, Invalid> {
         None => None,
         Some(m) => {
             let thrust_n = table("vehicle.motor", &m.t_s, &m.thrust_n, "t_s")?;
-            if thrust_n.x()[0] < 0.0 {
-                return bad("vehicle.motor.t_s[0]", "times start at ignition, t >= 0");
+            if thrust_n.x()[0] != 0.0 {
+                return bad(
+                    "vehicle.motor.t_s[0]",
+                    format!("the table starts at ignition, t = 0 (got {})", thrust_n.x()[0]),
+                );
             }
             if let Some(i) = thrust_n.y().iter().position(|f| *f < 0.0) {
                 return bad(&format!("vehicle.motor.thrust_n[{i}]"), "thrust must be >= 0");

@@ -163,6 +163,17 @@ impl Sampler {
     }
 }
 
+/// What a flight has recorded so far, besides its state.
+struct Record {
+    max: Maxima,
+    sampler: Option<Sampler>,
+    steps: u64,
+    /// (time, altitude, speed) at burnout.
+    burnout: Option<(f64, f64, f64)>,
+    /// (time, speed) at rail exit.
+    rail_exit: Option<(f64, f64)>,
+}
+
 /// Simulates one run.
 pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
     let l = &inp.launch;
@@ -171,15 +182,19 @@ pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
     let mut t = 0.0;
     let mut y: State = [0.0, 0.0, 0.0, l.vel_ned_mps[0], l.vel_ned_mps[1], l.vel_ned_mps[2]];
     let (mut f0, aux0) = eval(inp, phase, t, &y);
-    let mut max = Maxima { alt_m: l.alt_m, ..Maxima::default() };
-    max.update(inp, t, &y, &aux0);
-    let mut sampler = inp.trajectory_every_s.map(|every_s| Sampler {
-        every_s,
-        next_k: 1,
-        points: vec![point(inp, 0.0, &y, &aux0)],
-    });
-    let mut steps: u64 = 0;
-    let (mut burnout, mut rail_exit, mut apogee_seen) = (None, None, false);
+    let mut rec = Record {
+        max: Maxima { alt_m: l.alt_m, ..Maxima::default() },
+        sampler: inp.trajectory_every_s.map(|every_s| Sampler {
+            every_s,
+            next_k: 1,
+            points: vec![point(inp, 0.0, &y, &aux0)],
+        }),
+        steps: 0,
+        burnout: None,
+        rail_exit: None,
+    };
+    rec.max.update(inp, t, &y, &aux0);
+    let mut apogee_seen = false;
     let ground = inp.termination.ground_alt_m;
     let alt_of = |s: &State| l.alt_m - s[2];
     let rail_s = |s: &State| dot(&s[0..3], &l.dir_ned) - l.rail_length_m;
@@ -204,7 +219,7 @@ pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
         }
         let h = t1 - t;
         let y1 = rk4_step(&mut |tt, yy| eval(inp, phase, tt, yy).0, t, &y, &f0, h);
-        steps += 1;
+        rec.steps += 1;
         if y1.iter().any(|v| !v.is_finite()) {
             return Err(SimFailure { message: format!("non-finite state at t = {t1} s") });
         }
@@ -215,13 +230,13 @@ pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
         if phase.on_rail && rail_s(&y1) >= 0.0 {
             let te = span.locate(rail_s);
             let ye = span.state_at(te);
-            if let Some(s) = sampler.as_mut() {
+            if let Some(s) = rec.sampler.as_mut() {
                 s.sample(inp, phase, &span, te);
             }
-            rail_exit = Some((te, norm(&ye[3..6])));
+            rec.rail_exit = Some((te, norm(&ye[3..6])));
             phase.on_rail = false;
             let (fe, auxe) = eval(inp, phase, te, &ye);
-            max.update(inp, te, &ye, &auxe);
+            rec.max.update(inp, te, &ye, &auxe);
             (t, y, f0) = (te, ye, fe);
             continue;
         }
@@ -231,89 +246,50 @@ pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
             let ta = span.locate(|s| s[5]);
             let ya = span.state_at(ta);
             let alt = alt_of(&ya);
-            if alt >= max.alt_m {
-                max.alt_m = alt;
-                max.alt_t_s = ta;
-                max.alt_downrange_m = downrange(inp, &ya);
+            if alt >= rec.max.alt_m {
+                rec.max.alt_m = alt;
+                rec.max.alt_t_s = ta;
+                rec.max.alt_downrange_m = downrange(inp, &ya);
             }
             if inp.termination.at_apogee {
-                return Ok(finish(
-                    inp,
-                    EndEvent::Apogee,
-                    ta,
-                    &ya,
-                    &span,
-                    phase,
-                    max,
-                    sampler,
-                    steps,
-                    burnout,
-                    rail_exit,
-                ));
+                return Ok(finish(inp, rec, EndEvent::Apogee, ta, &ya, &span, phase));
             }
         }
 
         if alt_of(&y) > ground && alt_of(&y1) <= ground {
             let te = span.locate(|s| alt_of(s) - ground);
             let ye = span.state_at(te);
-            return Ok(finish(
-                inp,
-                EndEvent::Ground,
-                te,
-                &ye,
-                &span,
-                phase,
-                max,
-                sampler,
-                steps,
-                burnout,
-                rail_exit,
-            ));
+            return Ok(finish(inp, rec, EndEvent::Ground, te, &ye, &span, phase));
         }
 
-        if let Some(s) = sampler.as_mut() {
+        if let Some(s) = rec.sampler.as_mut() {
             s.sample(inp, phase, &span, t1);
         }
-        max.update(inp, t1, &y1, &aux1);
+        rec.max.update(inp, t1, &y1, &aux1);
         (t, y, f0) = (t1, y1, f1);
 
         if inp.termination.time_s == Some(t) {
-            return Ok(finish(
-                inp,
-                EndEvent::Time,
-                t,
-                &y,
-                &span,
-                phase,
-                max,
-                sampler,
-                steps,
-                burnout,
-                rail_exit,
-            ));
+            return Ok(finish(inp, rec, EndEvent::Time, t, &y, &span, phase));
         }
         if phase.burning && burnout_s == Some(t) {
-            burnout = Some((t, alt_of(&y), norm(&y[3..6])));
+            rec.burnout = Some((t, alt_of(&y), norm(&y[3..6])));
             phase.burning = false;
             f0 = eval(inp, phase, t, &y).0;
         }
     }
 }
 
-#[allow(clippy::too_many_arguments)]
+/// The outputs of a flight that ended with `end_event` at (te, ye), inside `span`.
 fn finish(
     inp: &RunInputs,
+    rec: Record,
     end_event: EndEvent,
     te: f64,
     ye: &State,
     span: &StepSpan,
     phase: Phase,
-    mut max: Maxima,
-    sampler: Option<Sampler>,
-    steps: u64,
-    burnout: Option<(f64, f64, f64)>,
-    rail_exit: Option<(f64, f64)>,
 ) -> RunOutput {
+    let Record { mut max, sampler, steps, burnout, rail_exit } = rec;
     let (_, aux) = eval(inp, phase, te, ye);
     max.update(inp, te, ye, &aux);
     let trajectory = match sampler {

@@ -521,9 +521,10 @@ pub struct RunDoc {
 
 fn yaml_error(origin: &str, e: serde_saphyr::Error) -> SpecError {
     let loc = e.location();
+    let message = e.to_string();
     SpecError::Yaml {
         origin: origin.to_string(),
-        message: e.to_string(),
+        message: message.strip_prefix("error: ").unwrap_or(&message).to_string(),
         line: loc.map(|l| l.line()),
         column: loc.map(|l| l.column()),
     }

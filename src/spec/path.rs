@@ -76,10 +76,21 @@ impl Path {
                 }
             }
         }
-        Ok(Path { segments, text: text.to_string() })
+        let mut canonical = String::new();
+        for seg in &segments {
+            match seg {
+                Segment::Key(k) if canonical.is_empty() => canonical.push_str(k),
+                Segment::Key(k) => {
+                    canonical.push('.');
+                    canonical.push_str(k);
+                }
+                Segment::Index(i) => canonical.push_str(&format!("[{i}]")),
+            }
+        }
+        Ok(Path { segments, text: canonical })
     }
 
-    /// The path as written.
+    /// The path in canonical form (`a.b[1].c`, whichever index form was written).
     #[must_use]
     pub fn as_str(&self) -> &str {
         &self.text
@@ -162,7 +173,8 @@ mod tests {
     fn parses_both_index_forms() {
         let a = Path::parse("winds[1].speed_mps").unwrap();
         let b = Path::parse("winds.1.speed_mps").unwrap();
-        assert_eq!(a.segments(), b.segments());
+        assert_eq!(a, b);
+        assert_eq!(b.as_str(), "winds[1].speed_mps");
         assert_eq!(a.column_name(), "winds_1_speed_mps");
         assert_eq!(Path::parse("launch.vel_ned_mps[2]").unwrap().column_name(), "launch_vel_ned_mps_2");
         for bad in ["", "a..b", "a[x]", "a[1", "[1]", "a.b-c", "a[1]b"] {

@@ -13,8 +13,8 @@
 //! - constant: the same wind at every height;
 //! - power law: W(h) = W_ref (h / h_ref)^n for h > 0 (zero at and below the ground), capped at
 //!   the optional gradient height h_G above which W = W(h_G). The seed-002 rural boundary
-//!   layer is n = 0.16, h_G = 305 m, W_G = 20.1 m/s (Nahon, UTIAS TN 240, 1983); see also
-//!   `shared/reference/wind-atmosphere.md` §3.1.
+//!   layer is n = 0.16, h_G = 305 m, W_G = 20.1 m/s (Nahon, UTIAS TN 240, 1983). The neutral
+//!   "1/7 law" (n = 0.143) is the usual open-country value.
 
 /// A mean-wind model resolved into SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
