@@ -17,6 +17,12 @@
 //! (as ISO 2533 does down to -2 km); above 86 km the atmosphere is continued as isothermal at
 //! the 86 km temperature, a documented approximation (density there is below 7e-6 kg/m³).
 //!
+//! Tabulated atmosphere (a measured or forecast sounding, [`Tabulated`]): temperature is
+//! interpolated linearly in altitude and pressure log-linearly (exact for an isothermal layer);
+//! density and speed of sound follow from the ideal gas law. Outside the table the standard
+//! atmosphere continues, joined continuously: its temperature is shifted by the table's
+//! difference at the nearest end and its pressure scaled by the table's ratio there.
+//!
 //! Temperature offset (hot or cold day): the offset `dt_k` is added to the standard
 //! temperature at every altitude, pressure is kept at its standard value for the altitude
 //! (the pressure-altitude convention), and density and speed of sound follow from the ideal
@@ -93,20 +99,103 @@ impl Us1976 {
     #[must_use]
     pub fn at(&self, alt_m: f64) -> AirState {
         let (t_std, p) = Self::standard_t_p(Self::geopotential_m(alt_m));
-        let t = t_std + self.temperature_offset_k;
-        AirState {
-            temperature_k: t,
-            pressure_pa: p,
-            density_kgpm3: p / (R_AIR_J_PER_KG_K * t),
-            speed_of_sound_mps: (GAMMA * R_AIR_J_PER_KG_K * t).sqrt(),
-            viscosity_pa_s: 1.458e-6 * t * t.sqrt() / (t + 110.4),
+        air(t_std + self.temperature_offset_k, p)
+    }
+}
+
+/// Air properties from temperature (K) and pressure (Pa) by the ideal gas law and Sutherland's
+/// viscosity law.
+#[must_use]
+pub fn air(t: f64, p: f64) -> AirState {
+    AirState {
+        temperature_k: t,
+        pressure_pa: p,
+        density_kgpm3: p / (R_AIR_J_PER_KG_K * t),
+        speed_of_sound_mps: (GAMMA * R_AIR_J_PER_KG_K * t).sqrt(),
+        viscosity_pa_s: 1.458e-6 * t * t.sqrt() / (t + 110.4),
+    }
+}
+
+/// A tabulated atmosphere joined to US 1976 outside its range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tabulated {
+    temperature_k: Table1,
+    ln_pressure: Table1,
+    temperature_offset_k: f64,
+}
+
+impl Tabulated {
+    /// Builds the model from validated tables of temperature and natural log of pressure
+    /// against altitude (m above mean sea level).
+    #[must_use]
+    pub fn new(temperature_k: Table1, ln_pressure: Table1, temperature_offset_k: f64) -> Self {
+        Self { temperature_k, ln_pressure, temperature_offset_k }
+    }
+
+    /// Air properties at geometric altitude `alt_m` above mean sea level.
+    #[must_use]
+    pub fn at(&self, alt_m: f64) -> AirState {
+        let x = self.temperature_k.x();
+        let (lo, hi) = (x[0], x[x.len() - 1]);
+        let (t, p) = if (lo..=hi).contains(&alt_m) {
+            (self.temperature_k.eval(alt_m), self.ln_pressure.eval(alt_m).exp())
+        } else {
+            let end = if alt_m < lo { lo } else { hi };
+            let s_end = Us1976::STANDARD.at(end);
+            let s = Us1976::STANDARD.at(alt_m);
+            let t = s.temperature_k + self.temperature_k.eval(end) - s_end.temperature_k;
+            (t, s.pressure_pa * self.ln_pressure.eval(end).exp() / s_end.pressure_pa)
+        };
+        air(t + self.temperature_offset_k, p)
+    }
+}
+
+/// An atmosphere model.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Atmosphere {
+    /// U.S. Standard Atmosphere 1976, with its temperature offset.
+    Standard(Us1976),
+    /// A tabulated profile.
+    Tabulated(Tabulated),
+}
+
+impl Atmosphere {
+    /// Air properties at geometric altitude `alt_m` above mean sea level.
+    #[must_use]
+    pub fn at(&self, alt_m: f64) -> AirState {
+        match self {
+            Atmosphere::Standard(s) => s.at(alt_m),
+            Atmosphere::Tabulated(t) => t.at(alt_m),
         }
     }
 }
 
+use crate::table::Table1;
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tabulated_reproduces_its_points_and_joins_us1976() {
+        // A table made of US 1976 values reproduces US 1976 at its points, between them to
+        // within interpolation error, and beyond its ends exactly.
+        let alts = [0.0, 1_000.0, 3_000.0, 6_000.0];
+        let s: Vec<AirState> = alts.iter().map(|a| Us1976::STANDARD.at(*a)).collect();
+        let t = Table1::new(alts.to_vec(), s.iter().map(|a| a.temperature_k).collect()).unwrap();
+        let lp = Table1::new(alts.to_vec(), s.iter().map(|a| a.pressure_pa.ln()).collect()).unwrap();
+        let tab = Tabulated::new(t, lp, 0.0);
+        for (a, want) in alts.iter().zip(&s) {
+            assert!(rel(tab.at(*a).pressure_pa, want.pressure_pa) < 1e-12);
+        }
+        assert!(rel(tab.at(2_000.0).density_kgpm3, Us1976::STANDARD.at(2_000.0).density_kgpm3) < 2e-3);
+        for a in [-200.0, 10_000.0, 30_000.0] {
+            let (x, y) = (tab.at(a), Us1976::STANDARD.at(a));
+            assert!(
+                rel(x.pressure_pa, y.pressure_pa) < 1e-12 && (x.temperature_k - y.temperature_k).abs() < 1e-9
+            );
+        }
+    }
 
     fn rel(a: f64, b: f64) -> f64 {
         ((a - b) / b).abs()

@@ -19,6 +19,7 @@
 //! directory fsynced; the manifest line follows. A crash between rename and manifest leaves a
 //! complete file that the resumed campaign rewrites with identical bytes.
 
+pub mod csv;
 pub mod load;
 pub mod parquet;
 pub mod store;
@@ -88,6 +89,16 @@ pub enum IoError {
     /// The directory is not a sortie results directory.
     #[error("{0} is not a sortie results directory (no spec.json)")]
     NotResults(PathBuf),
+    /// A data file (atmosphere or wind profile) is invalid.
+    #[error("{path}:{line}: {message}")]
+    DataFile {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
     /// A state file is malformed.
     #[error("{path}: {message}")]
     Corrupt {

@@ -6,9 +6,10 @@
 //! dispersed document at run time, where a violation (say a dispersed mass below zero) makes
 //! that run a failed row rather than aborting the campaign.
 
-use crate::atmosphere::Us1976;
+use crate::atmosphere::{Atmosphere, Tabulated, Us1976};
 use crate::sim::{Gravity, Launch, Motor, RunInputs, Termination, Vehicle, wgs84_normal_gravity_mps2};
-use crate::spec::{GravityModel, RunDoc, WindKind, WindSpec};
+use crate::spec::AtmosphereModel;
+use crate::spec::{GravityModel, HeightRef, RunDoc, WindKind, WindSpec};
 use crate::table::Table1;
 use crate::wind::{MeanWind, dir_to_ned};
 use std::fmt;
@@ -74,7 +75,7 @@ pub fn resolve(doc: &RunDoc, trajectory_every_s: Option<f64>) -> Result<RunInput
         doc.atmosphere.temperature_offset_k > -180.0,
         "> -180 K (temperature must stay positive)",
     )?;
-    let atmosphere = Us1976 { temperature_offset_k: dt };
+    let atmosphere = resolve_atmosphere(doc, dt)?;
     let wind = resolve_wind(&doc.wind)?;
     let i = &doc.integrator;
     let dt_s = positive("integrator.dt_s", i.dt_s)?;
@@ -101,6 +102,41 @@ pub fn resolve(doc: &RunDoc, trajectory_every_s: Option<f64>) -> Result<RunInput
         termination: Termination { ground_alt_m, at_apogee: t.at_apogee, time_s },
         trajectory_every_s,
     })
+}
+
+fn resolve_atmosphere(doc: &RunDoc, offset_k: f64) -> Result<Atmosphere, Invalid> {
+    let a = &doc.atmosphere;
+    if a.file.is_some() {
+        return bad(
+            "atmosphere.file",
+            "was not loaded (campaign files are loaded by sortie::io::load::load_campaign)",
+        );
+    }
+    match (a.model, &a.profile) {
+        (AtmosphereModel::Us1976, None) => {
+            Ok(Atmosphere::Standard(Us1976 { temperature_offset_k: offset_k }))
+        }
+        (AtmosphereModel::Us1976, Some(_)) => bad("atmosphere.profile", "is used only by model: table"),
+        (AtmosphereModel::Table, None) => bad("atmosphere.profile", "is required by model: table (or file)"),
+        (AtmosphereModel::Table, Some(p)) => {
+            if p.pressure_pa.len() != p.alt_m.len() {
+                return bad("atmosphere.profile.pressure_pa", "must have as many values as alt_m");
+            }
+            if let Some(i) = p.pressure_pa.iter().position(|v| v.is_nan() || *v <= 0.0) {
+                return bad(&format!("atmosphere.profile.pressure_pa[{i}]"), "must be > 0");
+            }
+            if let Some(i) = p.temperature_k.iter().position(|v| v.is_nan() || *v + offset_k <= 0.0) {
+                return bad(
+                    &format!("atmosphere.profile.temperature_k[{i}]"),
+                    "must stay > 0 K with the offset",
+                );
+            }
+            let t = table("atmosphere.profile", &p.alt_m, &p.temperature_k, "alt_m")?;
+            let lp: Vec<f64> = p.pressure_pa.iter().map(|v| v.ln()).collect();
+            let lp = table("atmosphere.profile", &p.alt_m, &lp, "alt_m")?;
+            Ok(Atmosphere::Tabulated(Tabulated::new(t, lp, offset_k)))
+        }
+    }
 }
 
 fn resolve_vehicle(doc: &RunDoc) -> Result<Vehicle, Invalid> {
@@ -200,42 +236,53 @@ fn resolve_launch(doc: &RunDoc) -> Result<Launch, Invalid> {
 
 fn resolve_wind(w: &WindSpec) -> Result<MeanWind, Invalid> {
     let fields = [
-        ("speed_mps", w.speed_mps),
-        ("from_deg", w.from_deg),
-        ("ref_height_m", w.ref_height_m),
-        ("exponent", w.exponent),
-        ("cap_height_m", w.cap_height_m),
+        ("speed_mps", w.speed_mps.is_some()),
+        ("from_deg", w.from_deg.is_some()),
+        ("ref_height_m", w.ref_height_m.is_some()),
+        ("exponent", w.exponent.is_some()),
+        ("cap_height_m", w.cap_height_m.is_some()),
+        ("roughness_m", w.roughness_m.is_some()),
+        ("profile", w.profile.is_some()),
+        ("speed_scale", w.speed_scale.is_some()),
+        ("from_offset_deg", w.from_offset_deg.is_some()),
     ];
     let (required, optional): (&[&str], &[&str]) = match w.kind {
         WindKind::None => (&[], &[]),
         WindKind::Constant => (&["speed_mps", "from_deg"], &[]),
         WindKind::PowerLaw => (&["speed_mps", "from_deg", "ref_height_m", "exponent"], &["cap_height_m"]),
+        WindKind::LogLaw => (&["speed_mps", "from_deg", "ref_height_m", "roughness_m"], &[]),
+        WindKind::MilShear => (&["speed_mps", "from_deg"], &["roughness_m"]),
+        WindKind::Table => (&["profile"], &["speed_scale", "from_offset_deg"]),
     };
-    for (name, value) in fields {
+    if w.file.is_some() {
+        return bad(
+            "wind.file",
+            "was not loaded (campaign files are loaded by sortie::io::load::load_campaign)",
+        );
+    }
+    for (name, given) in fields {
         let path = format!("wind.{name}");
-        match value {
-            Some(_) if !required.contains(&name) && !optional.contains(&name) => {
-                return bad(&path, format!("is not used by wind kind {:?}", w.kind));
-            }
-            None if required.contains(&name) => {
-                return bad(&path, format!("is required by wind kind {:?}", w.kind));
-            }
-            _ => {}
+        if given && !required.contains(&name) && !optional.contains(&name) {
+            return bad(&path, format!("is not used by wind kind {:?}", w.kind));
+        }
+        if !given && required.contains(&name) {
+            let hint = if name == "profile" { " (or file)" } else { "" };
+            return bad(&path, format!("is required by wind kind {:?}{hint}", w.kind));
         }
     }
+    let dir = || -> Result<[f64; 3], Invalid> {
+        Ok(dir_to_ned(check("wind.from_deg", w.from_deg.unwrap_or_default(), true, "")?.to_radians()))
+    };
+    let speed = || non_negative("wind.speed_mps", w.speed_mps.unwrap_or_default());
     Ok(match w.kind {
         WindKind::None => MeanWind::None,
         WindKind::Constant => {
-            let speed = non_negative("wind.speed_mps", w.speed_mps.unwrap_or_default())?;
-            let d =
-                dir_to_ned(check("wind.from_deg", w.from_deg.unwrap_or_default(), true, "")?.to_radians());
-            MeanWind::Constant { vel_ned_mps: [speed * d[0], speed * d[1], 0.0] }
+            let (s, d) = (speed()?, dir()?);
+            MeanWind::Constant { vel_ned_mps: [s * d[0], s * d[1], 0.0] }
         }
         WindKind::PowerLaw => MeanWind::PowerLaw {
-            dir_to_ned: dir_to_ned(
-                check("wind.from_deg", w.from_deg.unwrap_or_default(), true, "")?.to_radians(),
-            ),
-            speed_mps: non_negative("wind.speed_mps", w.speed_mps.unwrap_or_default())?,
+            dir_to_ned: dir()?,
+            speed_mps: speed()?,
             ref_height_m: positive("wind.ref_height_m", w.ref_height_m.unwrap_or_default())?,
             exponent: non_negative("wind.exponent", w.exponent.unwrap_or_default())?,
             cap_height_m: match w.cap_height_m {
@@ -243,5 +290,43 @@ fn resolve_wind(w: &WindSpec) -> Result<MeanWind, Invalid> {
                 None => f64::INFINITY,
             },
         },
+        WindKind::LogLaw => {
+            let roughness_m = positive("wind.roughness_m", w.roughness_m.unwrap_or_default())?;
+            let ref_height_m = positive("wind.ref_height_m", w.ref_height_m.unwrap_or_default())?;
+            if ref_height_m <= roughness_m {
+                return bad(
+                    "wind.ref_height_m",
+                    format!("must be above roughness_m ({ref_height_m} <= {roughness_m})"),
+                );
+            }
+            MeanWind::LogLaw { dir_to_ned: dir()?, speed_mps: speed()?, ref_height_m, roughness_m }
+        }
+        WindKind::MilShear => {
+            let roughness_m = positive("wind.roughness_m", w.roughness_m.unwrap_or(0.04572))?;
+            if roughness_m >= 0.9144 {
+                return bad("wind.roughness_m", format!("must be below 3 ft = 0.9144 m (got {roughness_m})"));
+            }
+            MeanWind::MilShear { dir_to_ned: dir()?, w20_mps: speed()?, roughness_m }
+        }
+        WindKind::Table => {
+            let p = w.profile.as_ref().expect("required above");
+            let scale = non_negative("wind.speed_scale", w.speed_scale.unwrap_or(1.0))?;
+            let rot = check("wind.from_offset_deg", w.from_offset_deg.unwrap_or(0.0), true, "")?.to_radians();
+            let (s, c) = rot.sin_cos();
+            let n = p.north_mps.len();
+            if p.east_mps.len() != n || p.down_mps.len() != n {
+                return bad("wind.profile", "north_mps, east_mps and down_mps must have the same length");
+            }
+            // Turning the "from" direction clockwise turns the velocity clockwise too.
+            let north: Vec<f64> = (0..n).map(|i| scale * (c * p.north_mps[i] - s * p.east_mps[i])).collect();
+            let east: Vec<f64> = (0..n).map(|i| scale * (s * p.north_mps[i] + c * p.east_mps[i])).collect();
+            let down: Vec<f64> = p.down_mps.iter().map(|d| scale * d).collect();
+            MeanWind::Table {
+                msl: p.height_ref == HeightRef::Msl,
+                north_mps: table("wind.profile", &p.height_m, &north, "height_m")?,
+                east_mps: table("wind.profile", &p.height_m, &east, "height_m")?,
+                down_mps: table("wind.profile", &p.height_m, &down, "height_m")?,
+            }
+        }
     })
 }

@@ -13,7 +13,7 @@ pub mod point_mass;
 
 pub use point_mass::simulate;
 
-use crate::atmosphere::Us1976;
+use crate::atmosphere::Atmosphere;
 use crate::table::Table1;
 use crate::wind::MeanWind;
 
@@ -163,7 +163,7 @@ pub struct RunInputs {
     /// Launch conditions.
     pub launch: Launch,
     /// Atmosphere.
-    pub atmosphere: Us1976,
+    pub atmosphere: Atmosphere,
     /// Gravity.
     pub gravity: Gravity,
     /// Mean wind.

@@ -55,7 +55,7 @@ fn norm(a: &[f64]) -> f64 {
 fn eval(inp: &RunInputs, phase: Phase, t: f64, y: &State) -> (State, Aux) {
     let alt_m = inp.launch.alt_m - y[2];
     let air = inp.atmosphere.at(alt_m);
-    let w = inp.wind.vel_ned_mps(-y[2]);
+    let w = inp.wind.vel_ned_mps(-y[2], alt_m);
     let v_air = [y[3] - w[0], y[4] - w[1], y[5] - w[2]];
     let airspeed = norm(&v_air);
     let mach = airspeed / air.speed_of_sound_mps;
@@ -355,7 +355,7 @@ fn finish(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::atmosphere::Us1976;
+    use crate::atmosphere::{Atmosphere, Us1976};
     use crate::sim::{Gravity, Launch, Motor, Termination, Vehicle};
     use crate::table::Table1;
     use crate::wind::MeanWind;
@@ -381,7 +381,7 @@ mod tests {
                 azimuth_rad: a,
                 rail_length_m: 0.0,
             },
-            atmosphere: Us1976::STANDARD,
+            atmosphere: Atmosphere::Standard(Us1976::STANDARD),
             gravity: Gravity::Constant { g_mps2: g },
             wind: MeanWind::None,
             dt_s: dt,

@@ -210,9 +210,28 @@ pub struct AtmosphereSpec {
     /// Model name.
     #[serde(default)]
     pub model: AtmosphereModel,
-    /// Offset added to the standard temperature (hot day > 0).
+    /// Offset added to the temperature at every altitude (hot day > 0).
     #[serde(default)]
     pub temperature_offset_k: f64,
+    /// Tabulated atmosphere file (CSV, see `atmosphere/README.md`), relative to the campaign
+    /// file; loading inlines it into `profile`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// Tabulated atmosphere, inline (or loaded from `file`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub profile: Option<AtmosphereProfileSpec>,
+}
+
+/// A tabulated atmosphere: temperature and pressure against altitude above mean sea level.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AtmosphereProfileSpec {
+    /// Geometric altitudes above mean sea level, strictly increasing.
+    pub alt_m: Vec<f64>,
+    /// Temperatures.
+    pub temperature_k: Vec<f64>,
+    /// Pressures.
+    pub pressure_pa: Vec<f64>,
 }
 
 /// Atmosphere models.
@@ -222,6 +241,8 @@ pub enum AtmosphereModel {
     /// U.S. Standard Atmosphere 1976.
     #[default]
     Us1976,
+    /// A tabulated profile (a sounding), joined to US 1976 outside its altitude range.
+    Table,
 }
 
 /// Gravity model.
@@ -270,6 +291,49 @@ pub struct WindSpec {
     /// Height above ground above which the power-law speed stays constant (gradient height).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cap_height_m: Option<f64>,
+    /// Roughness length z0 (log law; MIL-F-8785C shear, default 0.04572 m = 0.15 ft).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roughness_m: Option<f64>,
+    /// Tabulated profile file (CSV, see `atmosphere/README.md`), relative to the campaign file.
+    /// Loading inlines it into `profile`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// Tabulated profile, inline (or loaded from `file`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub profile: Option<WindProfileSpec>,
+    /// Multiplier of a tabulated profile's components (for dispersions; default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_scale: Option<f64>,
+    /// Clockwise rotation of a tabulated profile's "from" direction (for dispersions; default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub from_offset_deg: Option<f64>,
+}
+
+/// Height reference of a tabulated profile.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HeightRef {
+    /// Above ground level (the launch site altitude).
+    #[default]
+    Agl,
+    /// Above mean sea level.
+    Msl,
+}
+
+/// A tabulated wind profile: velocity components of the air against height.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WindProfileSpec {
+    /// Height reference of `height_m`.
+    pub height_ref: HeightRef,
+    /// Heights, strictly increasing.
+    pub height_m: Vec<f64>,
+    /// North component (air moving north is positive).
+    pub north_mps: Vec<f64>,
+    /// East component.
+    pub east_mps: Vec<f64>,
+    /// Down component.
+    pub down_mps: Vec<f64>,
 }
 
 /// Wind models.
@@ -283,6 +347,13 @@ pub enum WindKind {
     Constant,
     /// Power-law boundary layer.
     PowerLaw,
+    /// Logarithmic boundary layer.
+    LogLaw,
+    /// MIL-F-8785C low-altitude wind shear.
+    #[serde(rename = "mil_8785c_shear")]
+    MilShear,
+    /// Tabulated profile (`file` or `profile`).
+    Table,
 }
 
 /// A grid axis: one parameter and its values. Give exactly one of `values`, `linspace`,

@@ -8,16 +8,27 @@
 //! how boundary-layer profiles are defined. These models are horizontal: the down component
 //! is zero.
 //!
-//! Models:
+//! Mean-wind models (the speed of every analytic profile is zero at and below the ground):
 //! - none: still air;
 //! - constant: the same wind at every height;
-//! - power law: W(h) = W_ref (h / h_ref)^n for h > 0 (zero at and below the ground), capped at
-//!   the optional gradient height h_G above which W = W(h_G). The seed-002 rural boundary
-//!   layer is n = 0.16, h_G = 305 m, W_G = 20.1 m/s (Nahon, UTIAS TN 240, 1983). The neutral
-//!   "1/7 law" (n = 0.143) is the usual open-country value.
+//! - power law: W(h) = W_ref (h / h_ref)^n for h > 0, capped at the optional gradient height
+//!   h_G above which W = W(h_G). The seed-002 rural boundary layer is n = 0.16, h_G = 305 m,
+//!   W_G = 20.1 m/s (Nahon, UTIAS TN 240, 1983); the neutral "1/7 law" (n = 0.143) is the
+//!   usual open-country value;
+//! - logarithmic law: W(h) = W_ref ln(h / z0) / ln(h_ref / z0) for h > z0 (zero below), with
+//!   the roughness length z0 of the Davenport-Wieringa classes (0.0002 m sea ... 1 m suburbs);
+//! - MIL-F-8785C low-altitude shear (para. 3.7.3.3): W(h) = W20 ln(h / z0) / ln(20 ft / z0)
+//!   with W20 the wind at 20 ft (6.096 m) and z0 = 0.15 ft (0.04572 m) for Category C
+//!   (terminal) flight phases, 2.0 ft (0.6096 m) otherwise; valid for 3 ft < h < 1000 ft, so h
+//!   is clamped to [3 ft, 1000 ft] (the speed is held above 1000 ft);
+//! - table: north, east and down components against height (above ground or above mean sea
+//!   level), linearly interpolated and held constant beyond the first and last heights.
+
+pub mod discrete;
+pub mod turbulence;
 
 /// A mean-wind model resolved into SI units.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum MeanWind {
     /// Still air.
     None,
@@ -39,7 +50,41 @@ pub enum MeanWind {
         /// Height above which the speed stays constant (gradient height), m.
         cap_height_m: f64,
     },
+    /// Logarithmic boundary layer.
+    LogLaw {
+        /// Unit vector of the direction the air moves toward, NED.
+        dir_to_ned: [f64; 3],
+        /// Speed at the reference height, m/s.
+        speed_mps: f64,
+        /// Reference height above ground, m.
+        ref_height_m: f64,
+        /// Roughness length z0, m.
+        roughness_m: f64,
+    },
+    /// MIL-F-8785C low-altitude wind shear.
+    MilShear {
+        /// Unit vector of the direction the air moves toward, NED.
+        dir_to_ned: [f64; 3],
+        /// Speed at 20 ft above ground, m/s.
+        w20_mps: f64,
+        /// Roughness length z0, m.
+        roughness_m: f64,
+    },
+    /// Tabulated profile.
+    Table {
+        /// Heights are above mean sea level (else above ground).
+        msl: bool,
+        /// North component against height.
+        north_mps: Table1,
+        /// East component against height.
+        east_mps: Table1,
+        /// Down component against height.
+        down_mps: Table1,
+    },
 }
+
+/// 20 ft in metres, the reference height of MIL-F-8785C's W20.
+pub const FT20_M: f64 = 6.096;
 
 /// Unit vector (NED) toward which a wind blowing from azimuth `from_rad` moves.
 #[must_use]
@@ -47,24 +92,47 @@ pub fn dir_to_ned(from_rad: f64) -> [f64; 3] {
     [-from_rad.cos(), -from_rad.sin(), 0.0]
 }
 
+fn along(dir: &[f64; 3], w: f64) -> [f64; 3] {
+    [w * dir[0], w * dir[1], 0.0]
+}
+
 impl MeanWind {
-    /// Wind velocity (NED, m/s) at height `agl_m` above ground level.
+    /// Wind velocity (NED, m/s) at height `agl_m` above ground level, `alt_m` above mean sea
+    /// level.
     #[must_use]
-    pub fn vel_ned_mps(&self, agl_m: f64) -> [f64; 3] {
-        match *self {
+    pub fn vel_ned_mps(&self, agl_m: f64, alt_m: f64) -> [f64; 3] {
+        match self {
             MeanWind::None => [0.0; 3],
-            MeanWind::Constant { vel_ned_mps } => vel_ned_mps,
+            MeanWind::Constant { vel_ned_mps } => *vel_ned_mps,
             MeanWind::PowerLaw { dir_to_ned, speed_mps, ref_height_m, exponent, cap_height_m } => {
                 if agl_m <= 0.0 {
                     return [0.0; 3];
                 }
-                let h = agl_m.min(cap_height_m);
-                let w = speed_mps * (h / ref_height_m).powf(exponent);
-                [w * dir_to_ned[0], w * dir_to_ned[1], 0.0]
+                let h = agl_m.min(*cap_height_m);
+                along(dir_to_ned, speed_mps * (h / ref_height_m).powf(*exponent))
+            }
+            MeanWind::LogLaw { dir_to_ned, speed_mps, ref_height_m, roughness_m } => {
+                if agl_m <= *roughness_m {
+                    return [0.0; 3];
+                }
+                along(dir_to_ned, speed_mps * (agl_m / roughness_m).ln() / (ref_height_m / roughness_m).ln())
+            }
+            MeanWind::MilShear { dir_to_ned, w20_mps, roughness_m } => {
+                if agl_m <= 0.0 {
+                    return [0.0; 3];
+                }
+                let h = agl_m.clamp(0.9144, 304.8);
+                along(dir_to_ned, w20_mps * (h / roughness_m).ln() / (FT20_M / roughness_m).ln())
+            }
+            MeanWind::Table { msl, north_mps, east_mps, down_mps } => {
+                let h = if *msl { alt_m } else { agl_m };
+                [north_mps.eval(h), east_mps.eval(h), down_mps.eval(h)]
             }
         }
     }
 }
+
+use crate::table::Table1;
 
 #[cfg(test)]
 mod tests {
@@ -78,7 +146,7 @@ mod tests {
                 [10.0 * d[0], 10.0 * d[1], 0.0]
             },
         };
-        let v = w.vel_ned_mps(100.0);
+        let v = w.vel_ned_mps(100.0, 0.0);
         assert!(v[0].abs() < 1e-12 && (v[1] - 10.0).abs() < 1e-12);
     }
 
@@ -93,7 +161,7 @@ mod tests {
             cap_height_m: 305.0,
         };
         let s = |h: f64| {
-            let v = w.vel_ned_mps(h);
+            let v = w.vel_ned_mps(h, 0.0);
             (v[0] * v[0] + v[1] * v[1]).sqrt() / 20.1
         };
         assert!((s(10.0) - 0.579).abs() < 5e-4);
@@ -101,6 +169,57 @@ mod tests {
         assert!((s(1_000.0) - 1.0).abs() < 1e-12);
         assert_eq!(s(0.0), 0.0);
         // From the north means blowing toward the south: negative north component.
-        assert!(w.vel_ned_mps(50.0)[0] < 0.0);
+        assert!(w.vel_ned_mps(50.0, 0.0)[0] < 0.0);
+    }
+
+    fn speed(w: &MeanWind, h: f64) -> f64 {
+        let v = w.vel_ned_mps(h, h);
+        (v[0] * v[0] + v[1] * v[1]).sqrt()
+    }
+
+    #[test]
+    fn log_law_matches_reference_ratios() {
+        // W(100 m) / W(10 m) for the z0 classes (Davenport-Wieringa): 1.213, 1.396, 2.000.
+        for (z0, ratio) in [(0.0002, 1.213), (0.03, 1.396), (1.0, 2.000)] {
+            let w = MeanWind::LogLaw {
+                dir_to_ned: dir_to_ned(1.0),
+                speed_mps: 5.0,
+                ref_height_m: 10.0,
+                roughness_m: z0,
+            };
+            assert!((speed(&w, 10.0) - 5.0).abs() < 1e-12);
+            assert!((speed(&w, 100.0) / 5.0 - ratio).abs() < 5e-4, "z0 {z0}");
+            assert_eq!(speed(&w, z0 / 2.0), 0.0);
+        }
+    }
+
+    #[test]
+    fn mil_shear_matches_reference_values() {
+        // W20 = 15 m/s. Category C (z0 = 0.15 ft): 9.46 m/s at 1 m, 16.52 at 10 m, 26.94 at 300 m.
+        // Other phases (z0 = 2 ft): 10.38 at 3 m, 33.22 at 100 m.
+        let c = MeanWind::MilShear { dir_to_ned: dir_to_ned(0.0), w20_mps: 15.0, roughness_m: 0.04572 };
+        let o = MeanWind::MilShear { dir_to_ned: dir_to_ned(0.0), w20_mps: 15.0, roughness_m: 0.6096 };
+        for (w, h, want) in
+            [(&c, 1.0, 9.46), (&c, 10.0, 16.52), (&c, 300.0, 26.94), (&o, 3.0, 10.38), (&o, 100.0, 33.22)]
+        {
+            assert!((speed(w, h) - want).abs() < 0.01, "{h}: {}", speed(w, h));
+        }
+        assert!((speed(&c, FT20_M) - 15.0).abs() < 1e-12);
+        // Clamped: constant above 1000 ft.
+        assert_eq!(speed(&c, 400.0), speed(&c, 304.8));
+    }
+
+    #[test]
+    fn table_interpolates_components() {
+        let t = |y: Vec<f64>| Table1::new(vec![0.0, 100.0, 1000.0], y).unwrap();
+        let w = MeanWind::Table {
+            msl: false,
+            north_mps: t(vec![0.0, 2.0, 4.0]),
+            east_mps: t(vec![1.0, 1.0, 10.0]),
+            down_mps: t(vec![0.0, 0.0, -1.0]),
+        };
+        assert_eq!(w.vel_ned_mps(50.0, 9999.0), [1.0, 1.0, 0.0]);
+        assert_eq!(w.vel_ned_mps(550.0, 0.0), [3.0, 5.5, -0.5]);
+        assert_eq!(w.vel_ned_mps(5000.0, 0.0), [4.0, 10.0, -1.0]);
     }
 }

@@ -1,0 +1,1 @@
+//! Continuous turbulence (in progress: not yet part of any model).
