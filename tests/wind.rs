@@ -84,3 +84,53 @@ fn the_spec_hash_covers_data_file_contents() {
     let out = sortie(t.path(), &args);
     assert!(text(&out).contains("different campaign spec"), "{}", text(&out));
 }
+
+fn simulate_yaml(dir: &std::path::Path, yaml: &str) -> Vec<sortie::sim::RunOutput> {
+    let c = write_campaign(dir, "g.yaml", yaml);
+    let loaded = sortie::io::load::load_campaign(&c, &[]).unwrap();
+    (0..loaded.plan.total_runs())
+        .map(|i| sortie::sim::simulate(&loaded.plan.run(i).inputs.unwrap()).unwrap())
+        .collect()
+}
+
+const BALL: &str = "\
+name: g
+seed: 1
+runs: 1
+model: point_mass
+vehicle: { name: ball, reference_area_m2: 0.01, dry_mass_kg: 2.0, drag: { mach: [0, 3], cd: [0.4, 0.4] } }
+launch: { lat_deg: 0, lon_deg: 0, alt_m: 0, speed_mps: 150, elevation_deg: 30, azimuth_deg: 0 }
+integrator: { dt_s: 0.01, max_time_s: 100 }
+output: { trajectories: { every_s: 0.5 } }
+";
+
+#[test]
+fn a_discrete_gust_acts_from_its_start_time_only() {
+    let t = tempdir();
+    let yaml = format!(
+        "{BALL}winds:\n  - {{ name: calm, kind: none }}\n  - {{ name: gust, kind: none, gusts: [{{ start_s: 2.0, length_m: 50, amplitude_mps: -15, axis: u }}] }}\n"
+    );
+    let out = simulate_yaml(t.path(), &yaml);
+    let (calm, gust) = (&out[0].trajectory, &out[1].trajectory);
+    for (a, b) in calm.iter().zip(gust).take_while(|(a, _)| a.t_s <= 2.0) {
+        assert_eq!(a, b, "identical before the gust starts");
+    }
+    // A headwind gust (air moving against the flight direction) raises the airspeed and so
+    // the drag: the ball lands shorter.
+    let (rc, rg) = (out[0].summary.impact_range_m.unwrap(), out[1].summary.impact_range_m.unwrap());
+    assert!(rg < rc - 1.0, "{rg} vs {rc}");
+    let q_after = |tr: &[sortie::sim::TrajectoryPoint]| tr.iter().find(|p| p.t_s == 4.0).unwrap().qbar_pa;
+    assert!(q_after(gust) > q_after(calm));
+}
+
+#[test]
+fn a_downburst_pushes_the_flight_down_and_out() {
+    let t = tempdir();
+    let yaml = format!(
+        "{BALL}winds:\n  - {{ name: calm, kind: none }}\n  - {{ name: burst, kind: none, downburst: {{ center_n_m: 300, center_e_m: 0, radius_m: 500, peak_outflow_mps: 20, peak_outflow_agl_m: 100 }} }}\n"
+    );
+    let out = simulate_yaml(t.path(), &yaml);
+    let (c, b) = (&out[0].summary, &out[1].summary);
+    assert!(b.apogee_alt_m < c.apogee_alt_m - 5.0, "{} vs {}", b.apogee_alt_m, c.apogee_alt_m);
+    assert!(b.flight_time_s < c.flight_time_s);
+}

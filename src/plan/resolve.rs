@@ -9,9 +9,11 @@
 use crate::atmosphere::{Atmosphere, Tabulated, Us1976};
 use crate::sim::{Gravity, Launch, Motor, RunInputs, Termination, Vehicle, wgs84_normal_gravity_mps2};
 use crate::spec::AtmosphereModel;
+use crate::spec::{DownburstSpec, GustAxisSpec, GustShapeSpec, GustSpec};
 use crate::spec::{GravityModel, HeightRef, RunDoc, WindKind, WindSpec};
 use crate::table::Table1;
-use crate::wind::{MeanWind, dir_to_ned};
+use crate::wind::discrete::{Downburst, GustAxis, GustShape, OneCosineGust};
+use crate::wind::{MeanWind, WindField, dir_to_ned};
 use std::fmt;
 
 /// An invalid value: where and why.
@@ -76,7 +78,11 @@ pub fn resolve(doc: &RunDoc, trajectory_every_s: Option<f64>) -> Result<RunInput
         "> -180 K (temperature must stay positive)",
     )?;
     let atmosphere = resolve_atmosphere(doc, dt)?;
-    let wind = resolve_wind(&doc.wind)?;
+    let wind = WindField {
+        mean: resolve_wind(&doc.wind)?,
+        downburst: doc.wind.downburst.as_ref().map(resolve_downburst).transpose()?,
+        gusts: resolve_gusts(&doc.wind.gusts)?,
+    };
     let i = &doc.integrator;
     let dt_s = positive("integrator.dt_s", i.dt_s)?;
     let max_time_s = positive("integrator.max_time_s", i.max_time_s)?;
@@ -232,6 +238,57 @@ fn resolve_launch(doc: &RunDoc) -> Result<Launch, Invalid> {
         azimuth_rad,
         rail_length_m,
     })
+}
+
+fn resolve_downburst(d: &DownburstSpec) -> Result<Downburst, Invalid> {
+    let at = |k: &str| format!("wind.downburst.{k}");
+    check(&at("center_n_m"), d.center_n_m, true, "")?;
+    check(&at("center_e_m"), d.center_e_m, true, "")?;
+    positive(&at("radius_m"), d.radius_m)?;
+    non_negative(&at("peak_outflow_mps"), d.peak_outflow_mps)?;
+    positive(&at("peak_outflow_agl_m"), d.peak_outflow_agl_m)?;
+    let depth = match d.outflow_depth_m {
+        Some(v) => positive(&at("outflow_depth_m"), v)?,
+        None => f64::INFINITY,
+    };
+    Downburst::from_peak_outflow(
+        d.center_n_m,
+        d.center_e_m,
+        d.radius_m,
+        d.peak_outflow_mps,
+        d.peak_outflow_agl_m,
+        depth,
+    )
+    .ok_or_else(|| Invalid {
+        path: "wind.downburst".into(),
+        message: "these parameters give no valid downburst".into(),
+    })
+}
+
+fn resolve_gusts(gusts: &[GustSpec]) -> Result<[Option<OneCosineGust>; 3], Invalid> {
+    let mut out = [None; 3];
+    for (i, g) in gusts.iter().enumerate() {
+        let at = |k: &str| format!("wind.gusts[{i}].{k}");
+        let axis = match g.axis {
+            GustAxisSpec::U => GustAxis::U,
+            GustAxisSpec::V => GustAxis::V,
+            GustAxisSpec::W => GustAxis::W,
+        };
+        if out[axis.index()].is_some() {
+            return bad(&at("axis"), "at most one gust per axis");
+        }
+        out[axis.index()] = Some(OneCosineGust {
+            start_s: non_negative(&at("start_s"), g.start_s)?,
+            length_m: positive(&at("length_m"), g.length_m)?,
+            amplitude_mps: check(&at("amplitude_mps"), g.amplitude_mps, true, "")?,
+            axis,
+            shape: match g.shape {
+                GustShapeSpec::RampAndHold => GustShape::RampAndHold,
+                GustShapeSpec::Pulse => GustShape::Pulse,
+            },
+        });
+    }
+    Ok(out)
 }
 
 fn resolve_wind(w: &WindSpec) -> Result<MeanWind, Invalid> {

@@ -9,8 +9,9 @@
 //! third-order accurate in general, which locates events inside a step to well below the
 //! step-boundary error of O(dt).
 
-/// State dimension of the point-mass model: position NED (m), velocity NED (m/s).
-pub const N: usize = 6;
+/// State dimension of the point-mass model: position NED (m), velocity NED (m/s), distance
+/// flown through the air (m).
+pub const N: usize = 7;
 
 /// A state vector.
 pub type State = [f64; N];

@@ -15,7 +15,7 @@ pub use point_mass::simulate;
 
 use crate::atmosphere::Atmosphere;
 use crate::table::Table1;
-use crate::wind::MeanWind;
+use crate::wind::WindField;
 
 /// WGS-84 semi-major axis, m.
 pub const WGS84_A_M: f64 = 6_378_137.0;
@@ -166,8 +166,8 @@ pub struct RunInputs {
     pub atmosphere: Atmosphere,
     /// Gravity.
     pub gravity: Gravity,
-    /// Mean wind.
-    pub wind: MeanWind,
+    /// Wind.
+    pub wind: WindField,
     /// Fixed RK4 step, s.
     pub dt_s: f64,
     /// Time budget, s.

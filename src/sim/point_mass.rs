@@ -26,12 +26,15 @@
 
 use super::integrator::{State, StepSpan, rk4_step};
 use super::{EndEvent, RunInputs, RunOutput, SimFailure, Summary, TrajectoryPoint, WGS84_A_M, WGS84_E2};
+use crate::wind::flight_path_axes;
 
 /// Phase flags that select the force model of a step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct Phase {
     on_rail: bool,
     burning: bool,
+    /// Air distance (state 6) at the start of each axis's gust; NaN before it starts.
+    gust_origin_m: [f64; 3],
 }
 
 /// Quantities derived while evaluating the derivative.
@@ -55,7 +58,18 @@ fn norm(a: &[f64]) -> f64 {
 fn eval(inp: &RunInputs, phase: Phase, t: f64, y: &State) -> (State, Aux) {
     let alt_m = inp.launch.alt_m - y[2];
     let air = inp.atmosphere.at(alt_m);
-    let w = inp.wind.vel_ned_mps(-y[2], alt_m);
+    let mut w = inp.wind.steady_ned_mps(y[0], y[1], -y[2], alt_m);
+    if inp.wind.gusts.iter().any(Option::is_some) {
+        let axes = flight_path_axes([y[3] - w[0], y[4] - w[1], y[5] - w[2]]);
+        for (i, g) in inp.wind.gusts.iter().enumerate() {
+            if let Some(g) = g.as_ref().filter(|_| phase.gust_origin_m[i].is_finite()) {
+                let v = g.velocity_mps(y[6] - phase.gust_origin_m[i]);
+                for k in 0..3 {
+                    w[k] += v * axes[i][k];
+                }
+            }
+        }
+    }
     let v_air = [y[3] - w[0], y[4] - w[1], y[5] - w[2]];
     let airspeed = norm(&v_air);
     let mach = airspeed / air.speed_of_sound_mps;
@@ -89,7 +103,7 @@ fn eval(inp: &RunInputs, phase: Phase, t: f64, y: &State) -> (State, Aux) {
         a = [a_along * u[0], a_along * u[1], a_along * u[2]];
     }
     let accel_mps2 = norm(&[a[0], a[1], a[2] - g]);
-    ([y[3], y[4], y[5], a[0], a[1], a[2]], Aux { mach, qbar_pa, mass_kg, accel_mps2 })
+    ([y[3], y[4], y[5], a[0], a[1], a[2], airspeed], Aux { mach, qbar_pa, mass_kg, accel_mps2 })
 }
 
 /// Running maxima.
@@ -178,9 +192,14 @@ struct Record {
 pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
     let l = &inp.launch;
     let burnout_s = inp.vehicle.motor.as_ref().map(|m| m.burn_time_s());
-    let mut phase = Phase { on_rail: l.rail_length_m > 0.0, burning: burnout_s.is_some_and(|b| b > 0.0) };
+    let gust_start = inp.wind.gusts.map(|g| g.map_or(f64::INFINITY, |g| g.start_s));
+    let mut phase = Phase {
+        on_rail: l.rail_length_m > 0.0,
+        burning: burnout_s.is_some_and(|b| b > 0.0),
+        gust_origin_m: gust_start.map(|s| if s <= 0.0 { 0.0 } else { f64::NAN }),
+    };
     let mut t = 0.0;
-    let mut y: State = [0.0, 0.0, 0.0, l.vel_ned_mps[0], l.vel_ned_mps[1], l.vel_ned_mps[2]];
+    let mut y: State = [0.0, 0.0, 0.0, l.vel_ned_mps[0], l.vel_ned_mps[1], l.vel_ned_mps[2], 0.0];
     let (mut f0, aux0) = eval(inp, phase, t, &y);
     let mut rec = Record {
         max: Maxima { alt_m: l.alt_m, ..Maxima::default() },
@@ -212,7 +231,8 @@ pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
         // Next grid point, then the breakpoints that shorten the step.
         let mut t1 = (((t / inp.dt_s) * (1.0 + 1e-12)).floor() + 1.0) * inp.dt_s;
         t1 = t1.min(inp.max_time_s);
-        for bp in [burnout_s.filter(|_| phase.burning), inp.termination.time_s].into_iter().flatten() {
+        let breakpoints = [burnout_s.filter(|_| phase.burning), inp.termination.time_s].into_iter().flatten();
+        for bp in breakpoints.chain(gust_start) {
             if bp > t && bp < t1 {
                 t1 = bp;
             }
@@ -270,6 +290,11 @@ pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
 
         if inp.termination.time_s == Some(t) {
             return Ok(finish(inp, rec, EndEvent::Time, t, &y, &span, phase));
+        }
+        for i in 0..3 {
+            if gust_start[i] == t {
+                phase.gust_origin_m[i] = y[6];
+            }
         }
         if phase.burning && burnout_s == Some(t) {
             rec.burnout = Some((t, alt_of(&y), norm(&y[3..6])));
@@ -358,7 +383,7 @@ mod tests {
     use crate::atmosphere::{Atmosphere, Us1976};
     use crate::sim::{Gravity, Launch, Motor, Termination, Vehicle};
     use crate::table::Table1;
-    use crate::wind::MeanWind;
+    use crate::wind::WindField;
 
     fn vacuum_inputs(speed: f64, elev_deg: f64, az_deg: f64, g: f64, dt: f64) -> RunInputs {
         let (e, a) = (elev_deg.to_radians(), az_deg.to_radians());
@@ -383,7 +408,7 @@ mod tests {
             },
             atmosphere: Atmosphere::Standard(Us1976::STANDARD),
             gravity: Gravity::Constant { g_mps2: g },
-            wind: MeanWind::None,
+            wind: WindField::calm(),
             dt_s: dt,
             max_time_s: 1_000.0,
             termination: Termination { ground_alt_m: 0.0, at_apogee: false, time_s: None },

@@ -307,6 +307,73 @@ pub struct WindSpec {
     /// Clockwise rotation of a tabulated profile's "from" direction (for dispersions; default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub from_offset_deg: Option<f64>,
+    /// An Oseguera-Bowles downburst added to the mean wind (any kind).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub downburst: Option<DownburstSpec>,
+    /// MIL-F-8785C discrete gusts, at most one per axis, added to the wind (any kind).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub gusts: Vec<GustSpec>,
+}
+
+/// An Oseguera-Bowles (NASA TM-100632) downburst.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DownburstSpec {
+    /// North position of the downdraft axis relative to the launch point.
+    pub center_n_m: f64,
+    /// East position of the downdraft axis relative to the launch point.
+    pub center_e_m: f64,
+    /// Radius R of the downdraft column.
+    pub radius_m: f64,
+    /// Peak horizontal outflow speed u_max.
+    pub peak_outflow_mps: f64,
+    /// Height above ground of the peak outflow z_m.
+    pub peak_outflow_agl_m: f64,
+    /// Depth z_h of the outflow: above it the vertical wind is held (default: unlimited).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outflow_depth_m: Option<f64>,
+}
+
+/// Axis of a discrete gust, in the flight-path axes of the vehicle relative to the mean wind
+/// (u along the air-relative velocity, v horizontal to its right, w completing the triad,
+/// downward for level flight).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GustAxisSpec {
+    /// Along the air-relative velocity.
+    U,
+    /// Horizontal, to its right.
+    V,
+    /// Completing the triad (down in level flight).
+    W,
+}
+
+/// Shape of a discrete gust.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GustShapeSpec {
+    /// MIL-F-8785C: 1 - cos ramp over `length_m`, then held.
+    #[default]
+    RampAndHold,
+    /// Full 1 - cos pulse over twice `length_m` (14 CFR 25.341 shape).
+    Pulse,
+}
+
+/// A MIL-F-8785C "1-cosine" discrete gust.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GustSpec {
+    /// Time the gust starts.
+    pub start_s: f64,
+    /// Distance flown through the air over which the gust builds up (d_m).
+    pub length_m: f64,
+    /// Gust amplitude (air velocity along the +axis once built up).
+    pub amplitude_mps: f64,
+    /// Axis.
+    pub axis: GustAxisSpec,
+    /// Shape.
+    #[serde(default)]
+    pub shape: GustShapeSpec,
 }
 
 /// Height reference of a tabulated profile.

@@ -83,6 +83,60 @@ pub enum MeanWind {
     },
 }
 
+/// The wind of one scenario: mean profile, optional downburst, optional discrete gusts (one per
+/// axis of the flight-path axes, see [`flight_path_axes`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WindField {
+    /// Mean profile.
+    pub mean: MeanWind,
+    /// Downburst, added to the mean wind.
+    pub downburst: Option<discrete::Downburst>,
+    /// Discrete gusts indexed by axis (u, v, w).
+    pub gusts: [Option<discrete::OneCosineGust>; 3],
+}
+
+impl WindField {
+    /// Still air.
+    #[must_use]
+    pub fn calm() -> Self {
+        WindField { mean: MeanWind::None, downburst: None, gusts: [None; 3] }
+    }
+
+    /// The steady part (mean wind and downburst), NED m/s, at a position north and east of the
+    /// launch point, `agl_m` above ground and `alt_m` above mean sea level.
+    #[must_use]
+    pub fn steady_ned_mps(&self, pos_n_m: f64, pos_e_m: f64, agl_m: f64, alt_m: f64) -> [f64; 3] {
+        let mut w = self.mean.vel_ned_mps(agl_m, alt_m);
+        if let Some(d) = &self.downburst {
+            let b = d.vel_ned_mps(pos_n_m, pos_e_m, agl_m);
+            for i in 0..3 {
+                w[i] += b[i];
+            }
+        }
+        w
+    }
+}
+
+/// Flight-path axes of a velocity relative to the air (NED): unit vectors x along it, y
+/// horizontal to its right, z = x × y (downward in level flight). A vertical or zero
+/// velocity takes north as its horizontal reference.
+#[must_use]
+pub fn flight_path_axes(v_ned: [f64; 3]) -> [[f64; 3]; 3] {
+    let n = (v_ned[0] * v_ned[0] + v_ned[1] * v_ned[1] + v_ned[2] * v_ned[2]).sqrt();
+    let x = if n > 1e-9 { [v_ned[0] / n, v_ned[1] / n, v_ned[2] / n] } else { [1.0, 0.0, 0.0] };
+    // y = down × x, horizontal; degenerate when x is vertical.
+    let (mut y0, mut y1) = (-x[1], x[0]);
+    let h = (y0 * y0 + y1 * y1).sqrt();
+    if h < 1e-9 {
+        (y0, y1) = (0.0, 1.0);
+    } else {
+        (y0, y1) = (y0 / h, y1 / h);
+    }
+    let y = [y0, y1, 0.0];
+    let z = [x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]];
+    [x, y, z]
+}
+
 /// 20 ft in metres, the reference height of MIL-F-8785C's W20.
 pub const FT20_M: f64 = 6.096;
 
