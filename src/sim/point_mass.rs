@@ -291,9 +291,9 @@ pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
         if inp.termination.time_s == Some(t) {
             return Ok(finish(inp, rec, EndEvent::Time, t, &y, &span, phase));
         }
-        for i in 0..3 {
-            if gust_start[i] == t {
-                phase.gust_origin_m[i] = y[6];
+        for (origin, start) in phase.gust_origin_m.iter_mut().zip(gust_start) {
+            if start == t {
+                *origin = y[6];
             }
         }
         if phase.burning && burnout_s == Some(t) {
