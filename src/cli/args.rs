@@ -28,6 +28,44 @@ pub struct CampaignArgs {
     pub overrides: Vec<String>,
 }
 
+/// `sortie wind` subcommands.
+#[derive(Debug, Subcommand)]
+pub enum WindCommand {
+    /// Evaluate one wind scenario along a straight constant-airspeed path and write the time
+    /// series as Parquet.
+    Sample {
+        #[command(flatten)]
+        campaign: CampaignArgs,
+        /// Wind scenario name [default: the first].
+        #[arg(long)]
+        scenario: Option<String>,
+        /// Monte Carlo sample whose dispersed scenario (and random streams) to use.
+        #[arg(long, default_value_t = 0)]
+        sample: u64,
+        /// Height above ground at the start, m.
+        #[arg(long, default_value_t = 100.0)]
+        agl_m: f64,
+        /// Height above ground at the end, m [default: the start height].
+        #[arg(long)]
+        end_agl_m: Option<f64>,
+        /// True airspeed, m/s.
+        #[arg(long, default_value_t = 50.0)]
+        airspeed_mps: f64,
+        /// Heading, degrees clockwise from north.
+        #[arg(long, default_value_t = 0.0)]
+        heading_deg: f64,
+        /// Duration, s.
+        #[arg(long, default_value_t = 60.0)]
+        duration_s: f64,
+        /// Sampling interval, s.
+        #[arg(long, default_value_t = 0.01)]
+        dt_s: f64,
+        /// Output Parquet file.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
 /// Subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
@@ -71,6 +109,11 @@ pub enum Command {
         /// Print JSON.
         #[arg(long)]
         json: bool,
+    },
+    /// Wind scenario tools.
+    Wind {
+        #[command(subcommand)]
+        command: WindCommand,
     },
     /// Benchmark a campaign on 1 thread and on all cores (results go to a temporary directory).
     Bench {

@@ -17,13 +17,14 @@ mod args;
 mod progress;
 
 use anyhow::{Context, Result};
-use args::{CampaignArgs, Cli, Command};
+use args::{CampaignArgs, Cli, Command, WindCommand};
 use clap::Parser;
 use sortie::exec::{self, NoProgress, Options};
 use sortie::io::load::{Loaded, load_campaign, parse_override};
-use sortie::io::parquet::{plan_batch, plan_schema, write_file, writer_properties};
+use sortie::io::parquet::{plan_batch, plan_schema, wind_sample_batch, write_file, writer_properties};
 use sortie::io::store::{self, Store};
 use sortie::plan::{Plan, spec_hash};
+use sortie::wind::sample::{StraightPath, sample_path};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -105,6 +106,59 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
                     }
                 );
             }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Wind {
+            command:
+                WindCommand::Sample {
+                    campaign,
+                    scenario,
+                    sample,
+                    agl_m,
+                    end_agl_m,
+                    airspeed_mps,
+                    heading_deg,
+                    duration_s,
+                    dt_s,
+                    out,
+                },
+        } => {
+            let loaded = load(&campaign)?;
+            let plan = &loaded.plan;
+            let w = match &scenario {
+                Some(name) => {
+                    plan.wind_index(name).with_context(|| format!("no wind scenario named `{name}`"))?
+                }
+                None => 0,
+            };
+            anyhow::ensure!(sample < plan.n_samples(), "--sample must be below runs = {}", plan.n_samples());
+            anyhow::ensure!(
+                duration_s > 0.0 && dt_s > 0.0 && airspeed_mps >= 0.0,
+                "--duration-s and --dt-s must be > 0, --airspeed-mps >= 0"
+            );
+            let run = plan.run(plan.run_index_of(sample, 0, w));
+            let inputs = run.inputs.map_err(|e| anyhow::anyhow!("this sample's inputs are invalid: {e}"))?;
+            let site = inputs.launch.alt_m;
+            let path = StraightPath {
+                site_alt_m: site,
+                start_alt_m: site + agl_m,
+                end_alt_m: site + end_agl_m.unwrap_or(agl_m),
+                airspeed_mps,
+                heading_rad: heading_deg.to_radians(),
+                duration_s,
+                dt_s,
+            };
+            let samples = sample_path(&inputs.wind, &path);
+            let batch = wind_sample_batch(&samples)?;
+            let file = std::fs::File::create(&out).with_context(|| format!("creating {}", out.display()))?;
+            let props = writer_properties(plan, &spec_hash(plan.spec()), "wind_sample");
+            write_file(file, batch.schema(), props, [batch])?;
+            note!(
+                "{} samples of wind scenario `{}` -> {}",
+                samples.len(),
+                plan.scenarios()[w as usize].name,
+                out.display()
+            );
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { campaign } => {

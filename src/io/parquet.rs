@@ -203,6 +203,22 @@ pub fn trajectory_batch(records: &[RunRecord]) -> Result<RecordBatch, arrow_sche
     RecordBatch::try_new(trajectory_schema(), out)
 }
 
+/// Wind samples along a path (`sortie wind sample`).
+pub fn wind_sample_batch(
+    samples: &[crate::wind::sample::WindSample],
+) -> Result<RecordBatch, arrow_schema::ArrowError> {
+    use crate::wind::sample::SAMPLE_COLUMNS;
+    let fields: Vec<Field> = SAMPLE_COLUMNS.iter().map(|c| field(c, DataType::Float64, false)).collect();
+    let mut cols: Vec<Float64Builder> = SAMPLE_COLUMNS.iter().map(|_| Float64Builder::new()).collect();
+    for s in samples {
+        for (b, v) in cols.iter_mut().zip(s.values()) {
+            b.append_value(v);
+        }
+    }
+    let arrays = cols.into_iter().map(|mut b| Arc::new(b.finish()) as ArrayRef).collect();
+    RecordBatch::try_new(Arc::new(Schema::new(fields)), arrays)
+}
+
 /// Writer properties with the campaign metadata.
 #[must_use]
 pub fn writer_properties(plan: &Plan, spec_hash: &str, table: &str) -> WriterProperties {

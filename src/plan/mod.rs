@@ -425,6 +425,18 @@ impl Plan {
         out
     }
 
+    /// Index of the wind scenario named `name`.
+    #[must_use]
+    pub fn wind_index(&self, name: &str) -> Option<u64> {
+        self.scenarios.iter().position(|s| s.name == name).map(|i| i as u64)
+    }
+
+    /// The run index of (sample, grid cell, wind scenario).
+    #[must_use]
+    pub fn run_index_of(&self, sample_index: u64, grid_cell: u64, wind_index: u64) -> u64 {
+        (sample_index * self.n_cells() + grid_cell) * self.n_winds() + wind_index
+    }
+
     /// Identity of run `run_index`.
     #[must_use]
     pub fn key(&self, run_index: u64) -> RunKey {

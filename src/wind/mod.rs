@@ -25,6 +25,7 @@
 //!   level), linearly interpolated and held constant beyond the first and last heights.
 
 pub mod discrete;
+pub mod sample;
 pub mod turbulence;
 
 /// A mean-wind model resolved into SI units.

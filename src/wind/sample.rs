@@ -1,0 +1,187 @@
+//! Wind along a prescribed straight path, for inspecting and verifying wind scenarios
+//! (`sortie wind sample`).
+//!
+//! The path is flown at constant true airspeed on a constant heading, its altitude changing
+//! linearly from `start_alt_m` to `end_alt_m` over `duration_s`; the ground track is the
+//! straight line of the air path (the drift of the wind is not applied, so samples lie where
+//! the user put them). Samples are taken every `dt_s` from t = 0. Discrete gusts are evaluated
+//! at the distance flown through the air since their start time (airspeed x elapsed time on
+//! this path) in the path's flight-path axes.
+
+use super::{WindField, flight_path_axes};
+
+/// A straight, constant-airspeed path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StraightPath {
+    /// Ground level (the launch site altitude) above mean sea level, m.
+    pub site_alt_m: f64,
+    /// Altitude above mean sea level at t = 0, m.
+    pub start_alt_m: f64,
+    /// Altitude above mean sea level at the end, m.
+    pub end_alt_m: f64,
+    /// True airspeed, m/s.
+    pub airspeed_mps: f64,
+    /// Heading, rad clockwise from north.
+    pub heading_rad: f64,
+    /// Duration, s.
+    pub duration_s: f64,
+    /// Sampling interval, s.
+    pub dt_s: f64,
+}
+
+/// Column names of [`WindSample::values`].
+pub const SAMPLE_COLUMNS: [&str; 14] = [
+    "t_s",
+    "pos_n_m",
+    "pos_e_m",
+    "alt_m",
+    "agl_m",
+    "mean_n_mps",
+    "mean_e_mps",
+    "mean_d_mps",
+    "gust_u_mps",
+    "gust_v_mps",
+    "gust_w_mps",
+    "wind_n_mps",
+    "wind_e_mps",
+    "wind_d_mps",
+];
+
+/// The wind at one sample of the path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WindSample {
+    /// Time, s.
+    pub t_s: f64,
+    /// Position north of the start, m.
+    pub pos_n_m: f64,
+    /// Position east of the start, m.
+    pub pos_e_m: f64,
+    /// Altitude above mean sea level, m.
+    pub alt_m: f64,
+    /// Height above ground, m.
+    pub agl_m: f64,
+    /// Steady wind (mean profile and downburst), NED, m/s.
+    pub mean_ned_mps: [f64; 3],
+    /// Discrete gusts in the path's flight-path axes (u, v, w), m/s.
+    pub gust_uvw_mps: [f64; 3],
+    /// Total wind, NED, m/s.
+    pub wind_ned_mps: [f64; 3],
+}
+
+impl WindSample {
+    /// Values in the order of [`SAMPLE_COLUMNS`].
+    #[must_use]
+    pub fn values(&self) -> [f64; 14] {
+        let (m, g, w) = (self.mean_ned_mps, self.gust_uvw_mps, self.wind_ned_mps);
+        [
+            self.t_s,
+            self.pos_n_m,
+            self.pos_e_m,
+            self.alt_m,
+            self.agl_m,
+            m[0],
+            m[1],
+            m[2],
+            g[0],
+            g[1],
+            g[2],
+            w[0],
+            w[1],
+            w[2],
+        ]
+    }
+}
+
+/// Samples `field` along `path`.
+#[must_use]
+pub fn sample_path(field: &WindField, path: &StraightPath) -> Vec<WindSample> {
+    let n = (path.duration_s / path.dt_s + 1e-9).floor() as usize;
+    let climb = (path.end_alt_m - path.start_alt_m) / path.duration_s;
+    let (s, c) = path.heading_rad.sin_cos();
+    let v_h = (path.airspeed_mps * path.airspeed_mps - climb * climb).max(0.0).sqrt();
+    let v_air_ned = [v_h * c, v_h * s, -climb];
+    let axes = flight_path_axes(v_air_ned);
+    (0..=n)
+        .map(|k| {
+            let t = k as f64 * path.dt_s;
+            let (pn, pe) = (v_h * c * t, v_h * s * t);
+            let alt = path.start_alt_m + climb * t;
+            let agl = alt - path.site_alt_m;
+            let mean = field.steady_ned_mps(pn, pe, agl, alt);
+            let mut gust = [0.0; 3];
+            let mut wind = mean;
+            for (i, g) in field.gusts.iter().enumerate() {
+                if let Some(g) = g.filter(|g| g.has_started(t)) {
+                    gust[i] = g.velocity_mps(path.airspeed_mps * (t - g.start_s));
+                    for j in 0..3 {
+                        wind[j] += gust[i] * axes[i][j];
+                    }
+                }
+            }
+            WindSample {
+                t_s: t,
+                pos_n_m: pn,
+                pos_e_m: pe,
+                alt_m: alt,
+                agl_m: agl,
+                mean_ned_mps: mean,
+                gust_uvw_mps: gust,
+                wind_ned_mps: wind,
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::wind::discrete::{GustAxis, GustShape, OneCosineGust};
+    use crate::wind::{MeanWind, dir_to_ned};
+
+    #[test]
+    fn samples_a_climbing_path_through_a_power_law_and_a_gust() {
+        let field = WindField {
+            mean: MeanWind::PowerLaw {
+                dir_to_ned: dir_to_ned(270f64.to_radians()),
+                speed_mps: 10.0,
+                ref_height_m: 10.0,
+                exponent: 0.16,
+                cap_height_m: f64::INFINITY,
+            },
+            downburst: None,
+            gusts: [
+                None,
+                None,
+                Some(OneCosineGust {
+                    start_s: 1.0,
+                    length_m: 20.0,
+                    amplitude_mps: 3.0,
+                    axis: GustAxis::W,
+                    shape: GustShape::RampAndHold,
+                }),
+            ],
+        };
+        let path = StraightPath {
+            site_alt_m: 100.0,
+            start_alt_m: 110.0,
+            end_alt_m: 210.0,
+            airspeed_mps: 20.0,
+            heading_rad: 0.0,
+            duration_s: 10.0,
+            dt_s: 0.5,
+        };
+        let s = sample_path(&field, &path);
+        assert_eq!(s.len(), 21);
+        assert!((s[0].mean_ned_mps[1] - 10.0).abs() < 1e-12 && s[0].agl_m == 10.0);
+        assert!((s[20].alt_m - 210.0).abs() < 1e-9);
+        let w_at = |h: f64| 10.0 * (h / 10.0f64).powf(0.16);
+        assert!((s[20].mean_ned_mps[1] - w_at(110.0)).abs() < 1e-9);
+        // The gust: zero until 1 s, half built after 10 m (0.5 s), full after 20 m.
+        assert_eq!(s[2].gust_uvw_mps[2], 0.0);
+        assert!((s[3].gust_uvw_mps[2] - 1.5).abs() < 1e-12);
+        assert!((s[4].gust_uvw_mps[2] - 3.0).abs() < 1e-12);
+        // Climbing at 30 deg: the w axis tilts forward, (sin 30, 0, cos 30) in NED.
+        assert!((s[10].wind_ned_mps[2] - 3.0 * 0.75f64.sqrt()).abs() < 1e-12);
+        assert!((s[10].wind_ned_mps[0] - 1.5).abs() < 1e-12);
+    }
+}
