@@ -1,5 +1,6 @@
 # Every mean-wind model side by side, with a tabulated (hot-day) atmosphere: the SR-100
-# sounding rocket launched into still air and five wind profiles, 200 dispersed flights each.
+# sounding rocket launched into still air, five wind profiles, and a rough day (turbulence,
+# gust and downburst), 200 dispersed flights each.
 #
 #   cargo run --release -- run campaigns/wind_profiles.yaml
 name: wind_profiles
@@ -21,6 +22,18 @@ winds:
   # MIL-F-8785C shear, "moderate" W20 = 30 kt, Category C roughness (0.15 ft).
   - { name: mil_shear, kind: mil_8785c_shear, speed_mps: 15.433, from_deg: 270.0 }
   - { name: sounding, kind: table, file: ../atmosphere/example_wind_profile.csv, speed_scale: 1.0, from_offset_deg: 0.0 }
+  # Moderate Dryden turbulence (MIL-F-8785C) on the rural boundary layer, with a 1-cosine
+  # crosswind gust 5 s after launch and a downburst 2 km downrange.
+  - name: rough_day
+    kind: power_law
+    speed_mps: 20.1
+    ref_height_m: 305.0
+    exponent: 0.16
+    cap_height_m: 305.0
+    from_deg: 270.0
+    turbulence: { model: dryden_8785c, severity: moderate, span_m: 0.5 }
+    gusts: [{ start_s: 5.0, length_m: 200.0, amplitude_mps: 10.0, axis: v }]
+    downburst: { center_n_m: 2000.0, center_e_m: 0.0, radius_m: 1000.0, peak_outflow_mps: 15.0, peak_outflow_agl_m: 80.0 }
 dispersions:
   - { param: vehicle.dry_mass_kg, normal: { std: 0.15 } }
   - { param: vehicle.cd_scale, apply: relative, normal: { std: 0.05 } }

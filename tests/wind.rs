@@ -134,3 +134,99 @@ fn a_downburst_pushes_the_flight_down_and_out() {
     assert!(b.apogee_alt_m < c.apogee_alt_m - 5.0, "{} vs {}", b.apogee_alt_m, c.apogee_alt_m);
     assert!(b.flight_time_s < c.flight_time_s);
 }
+
+#[test]
+fn wind_sample_turbulence_does_not_depend_on_the_sampling_step() {
+    let t = tempdir();
+    let c = campaign("wind_profiles.yaml");
+    let c = c.to_str().unwrap();
+    let common = [
+        "wind",
+        "sample",
+        c,
+        "--scenario",
+        "rough_day",
+        "--agl-m",
+        "150",
+        "--airspeed-mps",
+        "60",
+        "--duration-s",
+        "30",
+    ];
+    let mut fine = common.to_vec();
+    fine.extend(["--dt-s", "0.01", "--out", "fine.parquet"]);
+    let mut coarse = common.to_vec();
+    coarse.extend(["--dt-s", "0.05", "--out", "coarse.parquet"]);
+    sortie_ok(t.path(), &fine);
+    sortie_ok(t.path(), &coarse);
+    let read = |f: &str| {
+        let file = std::fs::File::open(t.path().join(f)).unwrap();
+        parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file)
+            .unwrap()
+            .build()
+            .unwrap()
+            .map(|b| b.unwrap())
+            .collect::<Vec<_>>()
+    };
+    let (f, c) = (read("fine.parquet"), read("coarse.parquet"));
+    // The random inputs are bit-identical; the total wind agrees up to the rounding of the
+    // sample positions in the mean profile.
+    for (col, tol) in [
+        ("turb_u_mps", 0.0),
+        ("turb_v_mps", 0.0),
+        ("turb_w_mps", 0.0),
+        ("turb_p_rps", 0.0),
+        ("wind_n_mps", 1e-9),
+    ] {
+        let (a, b) = (f64_column(&f, col), f64_column(&c, col));
+        assert_eq!(a.len(), 3001);
+        assert_eq!(b.len(), 601);
+        for (k, v) in b.iter().enumerate() {
+            assert!(
+                (v.unwrap() - a[5 * k].unwrap()).abs() <= tol,
+                "{col} at sample {k}: {v:?} vs {:?}",
+                a[5 * k]
+            );
+        }
+        assert!(a.iter().any(|v| v.unwrap() != 0.0), "{col} is all zero");
+    }
+}
+
+#[test]
+fn turbulence_disperses_the_impact_reproducibly() {
+    let t = tempdir();
+    let c = campaign("wind_profiles.yaml");
+    let c = c.to_str().unwrap();
+    for (out, threads) in [("a", "1"), ("b", "2")] {
+        let args = [
+            "run",
+            c,
+            "--out",
+            out,
+            "--threads",
+            threads,
+            "--set",
+            "runs=12",
+            "--set",
+            "integrator.dt_s=0.02",
+        ];
+        sortie_ok(t.path(), &[&args[..], &["--set", "dispersions=[]"]].concat());
+    }
+    assert!(dataset_files(&t.path().join("a/runs")) == dataset_files(&t.path().join("b/runs")));
+    let b = read_dataset(&t.path().join("a/runs"));
+    let wind = str_column(&b, "wind_scenario");
+    let east = f64_column(&b, "impact_e_m");
+    let spread = |name: &str| {
+        let v: Vec<f64> = wind
+            .iter()
+            .zip(&east)
+            .filter(|(w, _)| w.as_deref() == Some(name))
+            .map(|(_, e)| e.unwrap())
+            .collect();
+        let m = v.iter().sum::<f64>() / v.len() as f64;
+        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
+    };
+    // Without dispersions every run of a steady scenario is the same; turbulence differs per run.
+    assert!(spread("rural_bl") < 1e-9, "{}", spread("rural_bl"));
+    assert!(spread("rough_day") > 10.0, "{}", spread("rough_day"));
+}

@@ -148,7 +148,7 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
                 duration_s,
                 dt_s,
             };
-            let samples = sample_path(&inputs.wind, &path);
+            let samples = sample_path(&inputs.wind, &path, inputs.seed, inputs.run_index)?;
             let batch = wind_sample_batch(&samples)?;
             let file = std::fs::File::create(&out).with_context(|| format!("creating {}", out.display()))?;
             let props = writer_properties(plan, &spec_hash(plan.spec()), "wind_sample");

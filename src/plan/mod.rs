@@ -476,7 +476,12 @@ impl Plan {
             Some(p) => Err(Invalid { path: p.into(), message: "the drawn value is not finite".into() }),
             None => serde_json::from_value::<RunDoc>(doc)
                 .map_err(|e| Invalid { path: "run".into(), message: e.to_string() })
-                .and_then(|d| resolve(&d, self.trajectory_every_s)),
+                .and_then(|d| resolve(&d, self.trajectory_every_s))
+                .map(|mut inputs| {
+                    inputs.seed = self.spec.seed;
+                    inputs.run_index = run_index;
+                    inputs
+                }),
         };
         PlannedRun { key, params, inputs }
     }

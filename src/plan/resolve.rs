@@ -9,10 +9,14 @@
 use crate::atmosphere::{Atmosphere, Tabulated, Us1976};
 use crate::sim::{Gravity, Launch, Motor, RunInputs, Termination, Vehicle, wgs84_normal_gravity_mps2};
 use crate::spec::AtmosphereModel;
-use crate::spec::{DownburstSpec, GustAxisSpec, GustShapeSpec, GustSpec};
+use crate::spec::{
+    DownburstSpec, GustAxisSpec, GustShapeSpec, GustSpec, SeveritySpec, TurbulenceModelSpec, TurbulenceSpec,
+};
 use crate::spec::{GravityModel, HeightRef, RunDoc, WindKind, WindSpec};
 use crate::table::Table1;
 use crate::wind::discrete::{Downburst, GustAxis, GustShape, OneCosineGust};
+use crate::wind::realisation::TurbulenceConfig;
+use crate::wind::turbulence::{Exceedance, Severity, TurbulenceForm};
 use crate::wind::{MeanWind, WindField, dir_to_ned};
 use std::fmt;
 
@@ -58,7 +62,8 @@ fn table(path: &str, x: &[f64], y: &[f64], xname: &str) -> Result<Table1, Invali
         .map_err(|e| Invalid { path: format!("{path}.{xname}"), message: e.to_string() })
 }
 
-/// Resolves a run document into simulation inputs.
+/// Resolves a run document into simulation inputs (with seed and run index 0: the planner
+/// sets the run's own).
 pub fn resolve(doc: &RunDoc, trajectory_every_s: Option<f64>) -> Result<RunInputs, Invalid> {
     let vehicle = resolve_vehicle(doc)?;
     let launch = resolve_launch(doc)?;
@@ -82,6 +87,7 @@ pub fn resolve(doc: &RunDoc, trajectory_every_s: Option<f64>) -> Result<RunInput
         mean: resolve_wind(&doc.wind)?,
         downburst: doc.wind.downburst.as_ref().map(resolve_downburst).transpose()?,
         gusts: resolve_gusts(&doc.wind.gusts)?,
+        turbulence: doc.wind.turbulence.as_ref().map(resolve_turbulence).transpose()?,
     };
     let i = &doc.integrator;
     let dt_s = positive("integrator.dt_s", i.dt_s)?;
@@ -107,6 +113,8 @@ pub fn resolve(doc: &RunDoc, trajectory_every_s: Option<f64>) -> Result<RunInput
         max_time_s,
         termination: Termination { ground_alt_m, at_apogee: t.at_apogee, time_s },
         trajectory_every_s,
+        seed: 0,
+        run_index: 0,
     })
 }
 
@@ -263,6 +271,43 @@ fn resolve_downburst(d: &DownburstSpec) -> Result<Downburst, Invalid> {
         path: "wind.downburst".into(),
         message: "these parameters give no valid downburst".into(),
     })
+}
+
+fn resolve_turbulence(t: &TurbulenceSpec) -> Result<TurbulenceConfig, Invalid> {
+    let at = |k: &str| format!("wind.turbulence.{k}");
+    let form = match t.model {
+        TurbulenceModelSpec::Dryden8785C => TurbulenceForm::Dryden8785C,
+        TurbulenceModelSpec::Dryden1797 => TurbulenceForm::Dryden1797,
+        TurbulenceModelSpec::VonKarman => TurbulenceForm::VonKarman,
+    };
+    let preset = t.severity.map(|s| match s {
+        SeveritySpec::Light => Severity::Light,
+        SeveritySpec::Moderate => Severity::Moderate,
+        SeveritySpec::Severe => Severity::Severe,
+    });
+    let w20_mps = match (t.w20_mps, preset) {
+        (Some(w), _) => non_negative(&at("w20_mps"), w)?,
+        (None, Some(p)) => p.w20_mps(),
+        (None, None) => {
+            return bad(&at("w20_mps"), "give severity (light, moderate, severe) or w20_mps and exceedance");
+        }
+    };
+    let exceedance = match (t.exceedance, preset) {
+        (Some(p), _) => Exceedance::from_probability(p).ok_or_else(|| Invalid {
+            path: at("exceedance"),
+            message: format!("must be 0.2, 0.1, 1e-2, 1e-3, 1e-4, 1e-5 or 1e-6 (got {p})"),
+        })?,
+        (None, Some(s)) => s.exceedance(),
+        (None, None) => {
+            return bad(
+                &at("exceedance"),
+                "give severity (light, moderate, severe) or w20_mps and exceedance",
+            );
+        }
+    };
+    let span_m = t.span_m.map(|b| positive(&at("span_m"), b)).transpose()?;
+    let grid_dt_s = positive(&at("grid_dt_s"), t.grid_dt_s)?;
+    Ok(TurbulenceConfig { form, w20_mps, exceedance, span_m, grid_dt_s })
 }
 
 fn resolve_gusts(gusts: &[GustSpec]) -> Result<[Option<OneCosineGust>; 3], Invalid> {

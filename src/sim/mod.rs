@@ -176,6 +176,10 @@ pub struct RunInputs {
     pub termination: Termination,
     /// Trajectory sampling interval, s (None: no time history).
     pub trajectory_every_s: Option<f64>,
+    /// Campaign seed, for the run's random streams (turbulence).
+    pub seed: u64,
+    /// Run index, for the run's random streams.
+    pub run_index: u64,
 }
 
 /// Why a run ended.

@@ -27,6 +27,7 @@
 use super::integrator::{State, StepSpan, rk4_step};
 use super::{EndEvent, RunInputs, RunOutput, SimFailure, Summary, TrajectoryPoint, WGS84_A_M, WGS84_E2};
 use crate::wind::flight_path_axes;
+use crate::wind::realisation::{Realisation, turbulence_ned};
 
 /// Phase flags that select the force model of a step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,6 +36,11 @@ struct Phase {
     burning: bool,
     /// Air distance (state 6) at the start of each axis's gust; NaN before it starts.
     gust_origin_m: [f64; 3],
+}
+
+/// Mutable companions of a run's state: its turbulence realisation.
+struct Env {
+    turbulence: Option<Realisation>,
 }
 
 /// Quantities derived while evaluating the derivative.
@@ -55,7 +61,7 @@ fn norm(a: &[f64]) -> f64 {
 }
 
 /// State derivative and auxiliary outputs at (t, y) in `phase`.
-fn eval(inp: &RunInputs, phase: Phase, t: f64, y: &State) -> (State, Aux) {
+fn eval(inp: &RunInputs, env: &mut Env, phase: Phase, t: f64, y: &State) -> (State, Aux) {
     let alt_m = inp.launch.alt_m - y[2];
     let air = inp.atmosphere.at(alt_m);
     let mut w = inp.wind.steady_ned_mps(y[0], y[1], -y[2], alt_m);
@@ -68,6 +74,16 @@ fn eval(inp: &RunInputs, phase: Phase, t: f64, y: &State) -> (State, Aux) {
                     w[k] += v * axes[i][k];
                 }
             }
+        }
+    }
+    if let Some(turb) = env.turbulence.as_mut() {
+        let steady = inp.wind.steady_ned_mps(y[0], y[1], -y[2], alt_m);
+        let v_rel = [y[3] - steady[0], y[4] - steady[1], y[5] - steady[2]];
+        let speed_rel = norm(&v_rel);
+        let sample = turb.at(t, speed_rel, -y[2]);
+        let g = turbulence_ned(&sample, -y[2], steady, v_rel);
+        for k in 0..3 {
+            w[k] += g[k];
         }
     }
     let v_air = [y[3] - w[0], y[4] - w[1], y[5] - w[2]];
@@ -163,14 +179,14 @@ struct Sampler {
 
 impl Sampler {
     /// Samples the interpolant of `span` at grid times in (span.t0, t_end].
-    fn sample(&mut self, inp: &RunInputs, phase: Phase, span: &StepSpan, t_end: f64) {
+    fn sample(&mut self, inp: &RunInputs, env: &mut Env, phase: Phase, span: &StepSpan, t_end: f64) {
         loop {
             let ts = self.next_k as f64 * self.every_s;
             if ts > t_end * (1.0 + 1e-14) {
                 break;
             }
             let y = span.state_at(ts);
-            let (_, aux) = eval(inp, phase, ts, &y);
+            let (_, aux) = eval(inp, env, phase, ts, &y);
             self.points.push(point(inp, ts, &y, &aux));
             self.next_k += 1;
         }
@@ -198,9 +214,17 @@ pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
         burning: burnout_s.is_some_and(|b| b > 0.0),
         gust_origin_m: gust_start.map(|s| if s <= 0.0 { 0.0 } else { f64::NAN }),
     };
+    let turbulence = match &inp.wind.turbulence {
+        Some(c) => Some(
+            Realisation::new(c, inp.seed, inp.run_index, inp.dt_s)
+                .map_err(|e| SimFailure { message: format!("turbulence: {e}") })?,
+        ),
+        None => None,
+    };
+    let env = &mut Env { turbulence };
     let mut t = 0.0;
     let mut y: State = [0.0, 0.0, 0.0, l.vel_ned_mps[0], l.vel_ned_mps[1], l.vel_ned_mps[2], 0.0];
-    let (mut f0, aux0) = eval(inp, phase, t, &y);
+    let (mut f0, aux0) = eval(inp, env, phase, t, &y);
     let mut rec = Record {
         max: Maxima { alt_m: l.alt_m, ..Maxima::default() },
         sampler: inp.trajectory_every_s.map(|every_s| Sampler {
@@ -238,12 +262,12 @@ pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
             }
         }
         let h = t1 - t;
-        let y1 = rk4_step(&mut |tt, yy| eval(inp, phase, tt, yy).0, t, &y, &f0, h);
+        let y1 = rk4_step(&mut |tt, yy| eval(inp, env, phase, tt, yy).0, t, &y, &f0, h);
         rec.steps += 1;
         if y1.iter().any(|v| !v.is_finite()) {
             return Err(SimFailure { message: format!("non-finite state at t = {t1} s") });
         }
-        let (f1, aux1) = eval(inp, phase, t1, &y1);
+        let (f1, aux1) = eval(inp, env, phase, t1, &y1);
         let span = StepSpan { t0: t, t1, y0: y, y1, f0, f1 };
 
         // Rail exit restarts the integration from the exact exit point with free-flight forces.
@@ -251,11 +275,11 @@ pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
             let te = span.locate(rail_s);
             let ye = span.state_at(te);
             if let Some(s) = rec.sampler.as_mut() {
-                s.sample(inp, phase, &span, te);
+                s.sample(inp, env, phase, &span, te);
             }
             rec.rail_exit = Some((te, norm(&ye[3..6])));
             phase.on_rail = false;
-            let (fe, auxe) = eval(inp, phase, te, &ye);
+            let (fe, auxe) = eval(inp, env, phase, te, &ye);
             rec.max.update(inp, te, &ye, &auxe);
             (t, y, f0) = (te, ye, fe);
             continue;
@@ -272,24 +296,24 @@ pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
                 rec.max.alt_downrange_m = downrange(inp, &ya);
             }
             if inp.termination.at_apogee {
-                return Ok(finish(inp, rec, EndEvent::Apogee, ta, &ya, &span, phase));
+                return Ok(finish(inp, env, rec, (EndEvent::Apogee, ta, &ya), &span, phase));
             }
         }
 
         if alt_of(&y) > ground && alt_of(&y1) <= ground {
             let te = span.locate(|s| alt_of(s) - ground);
             let ye = span.state_at(te);
-            return Ok(finish(inp, rec, EndEvent::Ground, te, &ye, &span, phase));
+            return Ok(finish(inp, env, rec, (EndEvent::Ground, te, &ye), &span, phase));
         }
 
         if let Some(s) = rec.sampler.as_mut() {
-            s.sample(inp, phase, &span, t1);
+            s.sample(inp, env, phase, &span, t1);
         }
         rec.max.update(inp, t1, &y1, &aux1);
         (t, y, f0) = (t1, y1, f1);
 
         if inp.termination.time_s == Some(t) {
-            return Ok(finish(inp, rec, EndEvent::Time, t, &y, &span, phase));
+            return Ok(finish(inp, env, rec, (EndEvent::Time, t, &y), &span, phase));
         }
         for (origin, start) in phase.gust_origin_m.iter_mut().zip(gust_start) {
             if start == t {
@@ -299,27 +323,27 @@ pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
         if phase.burning && burnout_s == Some(t) {
             rec.burnout = Some((t, alt_of(&y), norm(&y[3..6])));
             phase.burning = false;
-            f0 = eval(inp, phase, t, &y).0;
+            f0 = eval(inp, env, phase, t, &y).0;
         }
     }
 }
 
-/// The outputs of a flight that ended with `end_event` at (te, ye), inside `span`.
+/// The outputs of a flight that ended with `end = (event, te, ye)` inside `span`.
 fn finish(
     inp: &RunInputs,
+    env: &mut Env,
     rec: Record,
-    end_event: EndEvent,
-    te: f64,
-    ye: &State,
+    end: (EndEvent, f64, &State),
     span: &StepSpan,
     phase: Phase,
 ) -> RunOutput {
+    let (end_event, te, ye) = end;
     let Record { mut max, sampler, steps, burnout, rail_exit } = rec;
-    let (_, aux) = eval(inp, phase, te, ye);
+    let (_, aux) = eval(inp, env, phase, te, ye);
     max.update(inp, te, ye, &aux);
     let trajectory = match sampler {
         Some(mut s) => {
-            s.sample(inp, phase, span, te);
+            s.sample(inp, env, phase, span, te);
             if s.points.last().is_none_or(|p| p.t_s < te) {
                 s.points.push(point(inp, te, ye, &aux));
             }
@@ -413,6 +437,8 @@ mod tests {
             max_time_s: 1_000.0,
             termination: Termination { ground_alt_m: 0.0, at_apogee: false, time_s: None },
             trajectory_every_s: Some(1.0),
+            seed: 0,
+            run_index: 0,
         }
     }
 

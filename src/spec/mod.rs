@@ -313,6 +313,66 @@ pub struct WindSpec {
     /// MIL-F-8785C discrete gusts, at most one per axis, added to the wind (any kind).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub gusts: Vec<GustSpec>,
+    /// Continuous turbulence added to the wind (any kind).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub turbulence: Option<TurbulenceSpec>,
+}
+
+/// Turbulence spectra.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TurbulenceModelSpec {
+    /// Dryden, MIL-F-8785C form.
+    #[serde(rename = "dryden_8785c")]
+    Dryden8785C,
+    /// Dryden, MIL-HDBK-1797 form (the same turbulence, handbook scale-length symbols).
+    #[serde(rename = "dryden_1797")]
+    Dryden1797,
+    /// von Karman, by the MathWorks rational filters.
+    VonKarman,
+}
+
+/// Turbulence severity presets (MIL-F-8785C, as in the MathWorks blocks): W20 = 15, 30, 45 kt
+/// and exceedance probability 1e-2, 1e-3, 1e-5.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SeveritySpec {
+    /// Light.
+    Light,
+    /// Moderate.
+    Moderate,
+    /// Severe.
+    Severe,
+}
+
+/// Continuous turbulence of a wind scenario (MIL-F-8785C intensities and scale lengths: low
+/// altitude from W20, medium/high altitude from the probability of exceedance, parameters
+/// interpolated between 1000 and 2000 ft).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TurbulenceSpec {
+    /// Spectra.
+    pub model: TurbulenceModelSpec,
+    /// Preset for `w20_mps` and `exceedance`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub severity: Option<SeveritySpec>,
+    /// Mean wind at 20 ft for the low-altitude intensities (overrides the preset).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub w20_mps: Option<f64>,
+    /// Probability of exceedance of the medium/high-altitude intensities: 0.2, 0.1, 1e-2 ...
+    /// 1e-6 (overrides the preset).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub exceedance: Option<f64>,
+    /// Span for the angular gust components p, q, r (reported by `sortie wind sample`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub span_m: Option<f64>,
+    /// Interval of the fixed noise grid (independent of the integrator step).
+    #[serde(default = "default_turbulence_grid_dt_s")]
+    pub grid_dt_s: f64,
+}
+
+fn default_turbulence_grid_dt_s() -> f64 {
+    0.01
 }
 
 /// An Oseguera-Bowles (NASA TM-100632) downburst.

@@ -25,6 +25,7 @@
 //!   level), linearly interpolated and held constant beyond the first and last heights.
 
 pub mod discrete;
+pub mod realisation;
 pub mod sample;
 pub mod turbulence;
 
@@ -94,13 +95,15 @@ pub struct WindField {
     pub downburst: Option<discrete::Downburst>,
     /// Discrete gusts indexed by axis (u, v, w).
     pub gusts: [Option<discrete::OneCosineGust>; 3],
+    /// Continuous turbulence.
+    pub turbulence: Option<realisation::TurbulenceConfig>,
 }
 
 impl WindField {
     /// Still air.
     #[must_use]
     pub fn calm() -> Self {
-        WindField { mean: MeanWind::None, downburst: None, gusts: [None; 3] }
+        WindField { mean: MeanWind::None, downburst: None, gusts: [None; 3], turbulence: None }
     }
 
     /// The steady part (mean wind and downburst), NED m/s, at a position north and east of the

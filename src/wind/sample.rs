@@ -6,8 +6,12 @@
 //! straight line of the air path (the drift of the wind is not applied, so samples lie where
 //! the user put them). Samples are taken every `dt_s` from t = 0. Discrete gusts are evaluated
 //! at the distance flown through the air since their start time (airspeed x elapsed time on
-//! this path) in the path's flight-path axes.
+//! this path) in the path's flight-path axes. Turbulence is the run's realisation
+//! ([`super::realisation`]) on its own noise grid, reported in the model's axes (u, v, w and
+//! the angular components p, q, r when the scenario gives a span) and in NED.
 
+use super::realisation::{Realisation, axes_heading_pitch};
+use super::turbulence::{TurbulenceError, to_ned};
 use super::{WindField, flight_path_axes};
 
 /// A straight, constant-airspeed path.
@@ -30,7 +34,7 @@ pub struct StraightPath {
 }
 
 /// Column names of [`WindSample::values`].
-pub const SAMPLE_COLUMNS: [&str; 14] = [
+pub const SAMPLE_COLUMNS: [&str; 23] = [
     "t_s",
     "pos_n_m",
     "pos_e_m",
@@ -42,6 +46,15 @@ pub const SAMPLE_COLUMNS: [&str; 14] = [
     "gust_u_mps",
     "gust_v_mps",
     "gust_w_mps",
+    "turb_u_mps",
+    "turb_v_mps",
+    "turb_w_mps",
+    "turb_n_mps",
+    "turb_e_mps",
+    "turb_d_mps",
+    "turb_p_rps",
+    "turb_q_rps",
+    "turb_r_rps",
     "wind_n_mps",
     "wind_e_mps",
     "wind_d_mps",
@@ -64,6 +77,12 @@ pub struct WindSample {
     pub mean_ned_mps: [f64; 3],
     /// Discrete gusts in the path's flight-path axes (u, v, w), m/s.
     pub gust_uvw_mps: [f64; 3],
+    /// Turbulence in the model's axes (u, v, w), m/s.
+    pub turb_uvw_mps: [f64; 3],
+    /// Turbulence in NED, m/s.
+    pub turb_ned_mps: [f64; 3],
+    /// Angular turbulence components (p, q, r), rad/s.
+    pub turb_pqr_rps: [f64; 3],
     /// Total wind, NED, m/s.
     pub wind_ned_mps: [f64; 3],
 }
@@ -71,8 +90,9 @@ pub struct WindSample {
 impl WindSample {
     /// Values in the order of [`SAMPLE_COLUMNS`].
     #[must_use]
-    pub fn values(&self) -> [f64; 14] {
+    pub fn values(&self) -> [f64; 23] {
         let (m, g, w) = (self.mean_ned_mps, self.gust_uvw_mps, self.wind_ned_mps);
+        let (tu, tn, tr) = (self.turb_uvw_mps, self.turb_ned_mps, self.turb_pqr_rps);
         [
             self.t_s,
             self.pos_n_m,
@@ -85,6 +105,15 @@ impl WindSample {
             g[0],
             g[1],
             g[2],
+            tu[0],
+            tu[1],
+            tu[2],
+            tn[0],
+            tn[1],
+            tn[2],
+            tr[0],
+            tr[1],
+            tr[2],
             w[0],
             w[1],
             w[2],
@@ -92,16 +121,23 @@ impl WindSample {
     }
 }
 
-/// Samples `field` along `path`.
-#[must_use]
-pub fn sample_path(field: &WindField, path: &StraightPath) -> Vec<WindSample> {
+/// Samples `field` along `path`, with the turbulence realisation of run `run_index` of a
+/// campaign seeded `seed`.
+pub fn sample_path(
+    field: &WindField,
+    path: &StraightPath,
+    seed: u64,
+    run_index: u64,
+) -> Result<Vec<WindSample>, TurbulenceError> {
+    let mut turb =
+        field.turbulence.as_ref().map(|c| Realisation::new(c, seed, run_index, path.dt_s)).transpose()?;
     let n = (path.duration_s / path.dt_s + 1e-9).floor() as usize;
     let climb = (path.end_alt_m - path.start_alt_m) / path.duration_s;
     let (s, c) = path.heading_rad.sin_cos();
     let v_h = (path.airspeed_mps * path.airspeed_mps - climb * climb).max(0.0).sqrt();
     let v_air_ned = [v_h * c, v_h * s, -climb];
     let axes = flight_path_axes(v_air_ned);
-    (0..=n)
+    Ok((0..=n)
         .map(|k| {
             let t = k as f64 * path.dt_s;
             let (pn, pe) = (v_h * c * t, v_h * s * t);
@@ -110,6 +146,17 @@ pub fn sample_path(field: &WindField, path: &StraightPath) -> Vec<WindSample> {
             let mean = field.steady_ned_mps(pn, pe, agl, alt);
             let mut gust = [0.0; 3];
             let mut wind = mean;
+            let (mut turb_uvw, mut turb_ned, mut turb_pqr) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+            if let Some(r) = turb.as_mut() {
+                let s = r.at(t, path.airspeed_mps, agl);
+                let (h, p) = axes_heading_pitch(agl, mean, v_air_ned);
+                turb_uvw = [s.u_mps, s.v_mps, s.w_mps];
+                turb_pqr = [s.p_rps, s.q_rps, s.r_rps];
+                turb_ned = to_ned(&s, h, p);
+                for j in 0..3 {
+                    wind[j] += turb_ned[j];
+                }
+            }
             for (i, g) in field.gusts.iter().enumerate() {
                 if let Some(g) = g.filter(|g| g.has_started(t)) {
                     gust[i] = g.velocity_mps(path.airspeed_mps * (t - g.start_s));
@@ -126,10 +173,13 @@ pub fn sample_path(field: &WindField, path: &StraightPath) -> Vec<WindSample> {
                 agl_m: agl,
                 mean_ned_mps: mean,
                 gust_uvw_mps: gust,
+                turb_uvw_mps: turb_uvw,
+                turb_ned_mps: turb_ned,
+                turb_pqr_rps: turb_pqr,
                 wind_ned_mps: wind,
             }
         })
-        .collect()
+        .collect())
 }
 
 #[cfg(test)]
@@ -149,6 +199,7 @@ mod tests {
                 cap_height_m: f64::INFINITY,
             },
             downburst: None,
+            turbulence: None,
             gusts: [
                 None,
                 None,
@@ -170,7 +221,7 @@ mod tests {
             duration_s: 10.0,
             dt_s: 0.5,
         };
-        let s = sample_path(&field, &path);
+        let s = sample_path(&field, &path, 1, 0).unwrap();
         assert_eq!(s.len(), 21);
         assert!((s[0].mean_ned_mps[1] - 10.0).abs() < 1e-12 && s[0].agl_m == 10.0);
         assert!((s[20].alt_m - 210.0).abs() < 1e-9);
