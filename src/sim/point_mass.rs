@@ -27,7 +27,7 @@
 use super::integrator::{State, StepSpan, rk4_step};
 use super::{EndEvent, RunInputs, RunOutput, SimFailure, Summary, TrajectoryPoint, WGS84_A_M, WGS84_E2};
 use crate::wind::flight_path_axes;
-use crate::wind::realisation::{Realisation, turbulence_ned};
+use crate::wind::realisation::{Realisation, TurbulenceConfig, turbulence_ned};
 
 /// Phase flags that select the force model of a step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,9 +64,13 @@ fn norm(a: &[f64]) -> f64 {
 fn eval(inp: &RunInputs, env: &mut Env, phase: Phase, t: f64, y: &State) -> (State, Aux) {
     let alt_m = inp.launch.alt_m - y[2];
     let air = inp.atmosphere.at(alt_m);
-    let mut w = inp.wind.steady_ned_mps(y[0], y[1], -y[2], alt_m);
+    // Steady wind, then the gusts and the turbulence, whose axes follow the velocity relative
+    // to the steady wind.
+    let steady = inp.wind.steady_ned_mps(y[0], y[1], -y[2], alt_m);
+    let v_rel = [y[3] - steady[0], y[4] - steady[1], y[5] - steady[2]];
+    let mut w = steady;
     if inp.wind.gusts.iter().any(Option::is_some) {
-        let axes = flight_path_axes([y[3] - w[0], y[4] - w[1], y[5] - w[2]]);
+        let axes = flight_path_axes(v_rel);
         for (i, g) in inp.wind.gusts.iter().enumerate() {
             if let Some(g) = g.as_ref().filter(|_| phase.gust_origin_m[i].is_finite()) {
                 let v = g.velocity_mps(y[6] - phase.gust_origin_m[i]);
@@ -77,10 +81,7 @@ fn eval(inp: &RunInputs, env: &mut Env, phase: Phase, t: f64, y: &State) -> (Sta
         }
     }
     if let Some(turb) = env.turbulence.as_mut() {
-        let steady = inp.wind.steady_ned_mps(y[0], y[1], -y[2], alt_m);
-        let v_rel = [y[3] - steady[0], y[4] - steady[1], y[5] - steady[2]];
-        let speed_rel = norm(&v_rel);
-        let sample = turb.at(t, speed_rel, -y[2]);
+        let sample = turb.at(t, norm(&v_rel), -y[2]);
         let g = turbulence_ned(&sample, -y[2], steady, v_rel);
         for k in 0..3 {
             w[k] += g[k];
@@ -214,9 +215,11 @@ pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
         burning: burnout_s.is_some_and(|b| b > 0.0),
         gust_origin_m: gust_start.map(|s| if s <= 0.0 { 0.0 } else { f64::NAN }),
     };
+    // The point mass has no attitude: it uses the linear gust components only, so the angular
+    // ones (and their filters) are not generated.
     let turbulence = match &inp.wind.turbulence {
         Some(c) => Some(
-            Realisation::new(c, inp.seed, inp.run_index, inp.dt_s)
+            Realisation::new(&TurbulenceConfig { span_m: None, ..*c }, inp.seed, inp.run_index, inp.dt_s)
                 .map_err(|e| SimFailure { message: format!("turbulence: {e}") })?,
         ),
         None => None,

@@ -34,13 +34,15 @@
 //!
 //! ```text
 //! H_u ∝ (1 + 0.25 τs) / (1 + 1.357 τs + 0.1987 (τs)²)
-//! H_v ∝ (1 + 2.7478 τs + 0.3398 (τs)²) / (1 + 2.9958 τs + 1.9754 (τs)² + 0.1539 (τs)³)   (H_w alike)
+//! H_v ∝ (1 + 2.7478 τs + 0.3398 (τs)²) / (1 + 2.9958 τs + 1.9754 (τs)² + 0.1539 (τs)³)
+//! H_w alike
 //! ```
 //!
-//! Their spectra are within 3.3 % (u) and 4.5 % (v, w) of von Kármán for LΩ ≤ 10, then roll off as Ω⁻² instead of
-//! Ω^(−5/3) (0.81 of von Kármán for u and 0.90 for v, w at LΩ = 30). The published gains are kept,
-//! so the generated variances are 0.9687 σ² (u) and 0.9623 σ² (v, w); the deficit is not
-//! renormalised away. [`psd_u`], [`psd_v`] and [`psd_w`] return the exact von Kármán spectra.
+//! Their spectra are within 3.3 % (u) and 4.5 % (v, w) of von Kármán for LΩ ≤ 10, then roll
+//! off as Ω⁻² instead of Ω^(−5/3) (0.81 of von Kármán for u and 0.90 for v, w at LΩ = 30). The
+//! published gains are kept, so the generated variances are 0.9687 σ² (u) and 0.9623 σ² (v, w);
+//! the deficit is not renormalised away. [`psd_u`], [`psd_v`] and [`psd_w`] return the exact
+//! von Kármán spectra.
 //!
 //! # Intensities and scale lengths
 //!
@@ -104,7 +106,8 @@
 //! by the exact discretisation, with r = Δs / L:
 //!
 //! ```text
-//! z ← Φ(r) z + chol(Q(r)) η,   Φ = exp(A r),   Q = ∫₀^r exp(A t) B Bᵀ exp(Aᵀ t) dt = I − Φ Φᵀ,   η ~ N(0, I)
+//! z ← Φ(r) z + chol(Q(r)) η,   η ~ N(0, I),
+//! Φ = exp(A r),   Q = ∫₀^r exp(A t) B Bᵀ exp(Aᵀ t) dt = I − Φ Φᵀ
 //! ```
 //!
 //! This is the sampled form of the MIL filter H(s) (|H(jω)|² = Φ_t(ω)) driven by white noise of
@@ -143,8 +146,8 @@
 //!   NASA CR-1998-206937, 1998.
 //! - S. Gage, *Creating a Unified Graphical Wind Turbulence Model from Multiple Specifications*,
 //!   AIAA 2003-5529 (exceedance rows: 10⁻² light, 10⁻³ moderate, 10⁻⁵ severe).
-//! - B. Etkin, *Dynamics of Atmospheric Flight*, Wiley, 1972 (von Kármán spectra, gust rates as
-//!   the rotation of the air).
+//! - B. Etkin, *Dynamics of Atmospheric Flight*, Wiley, 1972 (Dover, 2005) (von Kármán
+//!   spectra).
 //! - C. F. Van Loan, "Computing integrals involving the matrix exponential", IEEE Trans.
 //!   Automatic Control 23(3), 1978 (the covariance Q).
 
