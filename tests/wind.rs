@@ -230,3 +230,32 @@ fn turbulence_disperses_the_impact_reproducibly() {
     assert!(spread("rural_bl") < 1e-9, "{}", spread("rural_bl"));
     assert!(spread("rough_day") > 10.0, "{}", spread("rough_day"));
 }
+
+#[test]
+fn a_gust_triggered_by_altitude_starts_at_the_crossing() {
+    let t = tempdir();
+    let yaml = format!(
+        "{BALL}winds:\n  - {{ name: calm, kind: none }}\n  - {{ name: gust, kind: none, gusts: [{{ start_agl_m: 80.0, length_m: 30, amplitude_mps: 8, axis: w }}] }}\n"
+    );
+    let out = simulate_yaml(t.path(), &yaml);
+    let (calm, gust) = (&out[0].trajectory, &out[1].trajectory);
+    let cross = calm.iter().position(|p| p.alt_m > 80.0).unwrap();
+    assert!(cross > 2);
+    for k in 0..cross {
+        assert_eq!(calm[k], gust[k], "identical below the trigger altitude");
+    }
+    // A downward gust (+w) pushes the ball down: lower apogee.
+    assert!(out[1].summary.apogee_alt_m < out[0].summary.apogee_alt_m - 1.0);
+}
+
+#[test]
+fn the_nahon_rural_preset_expands_to_its_parameters() {
+    let loaded = sortie::io::load::load_campaign(&campaign("wind_profiles.yaml"), &[]).unwrap();
+    let w = &loaded.plan.spec().winds[2];
+    assert_eq!(w.name, "rural_bl");
+    assert_eq!(
+        (w.speed_mps, w.ref_height_m, w.exponent, w.cap_height_m),
+        (Some(20.1), Some(305.0), Some(0.16), Some(305.0))
+    );
+    assert!(w.preset.is_none());
+}

@@ -196,13 +196,18 @@ fn describe(plan: &Plan) -> String {
         plan.n_chunks(),
         plan.chunk_runs()
     );
-    let winds: Vec<String> = s.winds.iter().map(|w| format!("{} ({:?})", w.name, w.kind)).collect();
+    let kind = |k: &sortie::spec::WindKind| {
+        serde_json::to_value(k).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default()
+    };
+    let winds: Vec<String> = s.winds.iter().map(|w| format!("{} ({})", w.name, kind(&w.kind))).collect();
     o += &format!("  wind scenarios: {}\n", winds.join(", "));
     for g in &s.grid {
         o += &format!("  grid axis: {}\n", g.param);
     }
     for d in &s.dispersions {
-        o += &format!("  dispersion: {} ({:?})\n", d.param, d.apply);
+        let apply =
+            serde_json::to_value(d.apply).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
+        o += &format!("  dispersion: {} ({apply})\n", d.param);
     }
     o += &format!("  seed {}, spec hash {}\n", s.seed, &spec_hash(s)[..16]);
     match &s.output.trajectories {

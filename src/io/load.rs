@@ -14,7 +14,9 @@ use super::csv::{self, Csv};
 use super::{IoError, file_err};
 use crate::atmosphere::R_AIR_J_PER_KG_K;
 use crate::plan::Plan;
-use crate::spec::{self, AtmosphereProfileSpec, CampaignSpec, HeightRef, WindProfileSpec};
+use crate::spec::{
+    self, AtmosphereModel, AtmosphereProfileSpec, CampaignSpec, HeightRef, WindKind, WindProfileSpec,
+};
 use std::path::Path;
 
 fn read_csv(path: &Path) -> Result<Csv, IoError> {
@@ -137,11 +139,28 @@ pub fn load_campaign(path: &Path, overrides: &[(String, String)]) -> Result<Load
         spec.vehicle_file = None;
     }
     let base = path.parent().unwrap_or(Path::new("."));
+    let misuse = |at: String, message: &str| IoError::Plan {
+        origin: origin.clone(),
+        error: crate::plan::PlanError { path: at, message: message.to_string() },
+    };
     if let Some(rel) = spec.atmosphere.file.take() {
+        if spec.atmosphere.model != AtmosphereModel::Table {
+            return Err(misuse("atmosphere.file".into(), "is used only by model: table"));
+        }
+        if spec.atmosphere.profile.is_some() {
+            return Err(misuse("atmosphere.file".into(), "give file or profile, not both"));
+        }
         spec.atmosphere.profile = Some(read_atmosphere_profile(&base.join(rel))?);
     }
-    for w in &mut spec.winds {
+    for (i, w) in spec.winds.iter_mut().enumerate() {
+        w.expand_preset().map_err(|m| misuse(format!("winds[{i}].preset"), m))?;
         if let Some(rel) = w.file.take() {
+            if w.kind != WindKind::Table {
+                return Err(misuse(format!("winds[{i}].file"), "is used only by kind: table"));
+            }
+            if w.profile.is_some() {
+                return Err(misuse(format!("winds[{i}].file"), "give file or profile, not both"));
+            }
             w.profile = Some(read_wind_profile(&base.join(rel))?);
         }
     }

@@ -204,6 +204,9 @@ impl Plan {
         }
         let mut scenarios = Vec::new();
         for (i, w) in spec.winds.iter().enumerate() {
+            if w.preset.is_some() {
+                return err(format!("winds[{i}].preset"), "presets are expanded when the campaign is loaded");
+            }
             if !safe_name(&w.name) {
                 return err(
                     format!("winds[{i}].name"),

@@ -83,10 +83,12 @@ pub fn resolve(doc: &RunDoc, trajectory_every_s: Option<f64>) -> Result<RunInput
         "> -180 K (temperature must stay positive)",
     )?;
     let atmosphere = resolve_atmosphere(doc, dt)?;
+    let (gusts, gust_start_alt_m) = resolve_gusts(&doc.wind.gusts, launch.alt_m)?;
     let wind = WindField {
         mean: resolve_wind(&doc.wind)?,
         downburst: doc.wind.downburst.as_ref().map(resolve_downburst).transpose()?,
-        gusts: resolve_gusts(&doc.wind.gusts)?,
+        gusts,
+        gust_start_alt_m,
         turbulence: doc.wind.turbulence.as_ref().map(resolve_turbulence).transpose()?,
     };
     let i = &doc.integrator;
@@ -310,8 +312,12 @@ fn resolve_turbulence(t: &TurbulenceSpec) -> Result<TurbulenceConfig, Invalid> {
     Ok(TurbulenceConfig { form, w20_mps, exceedance, span_m, grid_dt_s })
 }
 
-fn resolve_gusts(gusts: &[GustSpec]) -> Result<[Option<OneCosineGust>; 3], Invalid> {
+/// Gusts by axis, and the altitude (above mean sea level) that triggers each.
+type Gusts = ([Option<OneCosineGust>; 3], [Option<f64>; 3]);
+
+fn resolve_gusts(gusts: &[GustSpec], site_alt_m: f64) -> Result<Gusts, Invalid> {
     let mut out = [None; 3];
+    let mut alts = [None; 3];
     for (i, g) in gusts.iter().enumerate() {
         let at = |k: &str| format!("wind.gusts[{i}].{k}");
         let axis = match g.axis {
@@ -322,8 +328,16 @@ fn resolve_gusts(gusts: &[GustSpec]) -> Result<[Option<OneCosineGust>; 3], Inval
         if out[axis.index()].is_some() {
             return bad(&at("axis"), "at most one gust per axis");
         }
+        let start_s = match (g.start_s, g.start_agl_m) {
+            (Some(t), None) => non_negative(&at("start_s"), t)?,
+            (None, Some(h)) => {
+                alts[axis.index()] = Some(site_alt_m + check(&at("start_agl_m"), h, true, "")?);
+                f64::INFINITY
+            }
+            _ => return bad(&at("start_s"), "give exactly one of start_s and start_agl_m"),
+        };
         out[axis.index()] = Some(OneCosineGust {
-            start_s: non_negative(&at("start_s"), g.start_s)?,
+            start_s,
             length_m: positive(&at("length_m"), g.length_m)?,
             amplitude_mps: check(&at("amplitude_mps"), g.amplitude_mps, true, "")?,
             axis,
@@ -333,7 +347,12 @@ fn resolve_gusts(gusts: &[GustSpec]) -> Result<[Option<OneCosineGust>; 3], Inval
             },
         });
     }
-    Ok(out)
+    Ok((out, alts))
+}
+
+/// The YAML name of a wind kind.
+fn kind_name(k: WindKind) -> String {
+    serde_json::to_value(k).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default()
 }
 
 fn resolve_wind(w: &WindSpec) -> Result<MeanWind, Invalid> {
@@ -365,11 +384,11 @@ fn resolve_wind(w: &WindSpec) -> Result<MeanWind, Invalid> {
     for (name, given) in fields {
         let path = format!("wind.{name}");
         if given && !required.contains(&name) && !optional.contains(&name) {
-            return bad(&path, format!("is not used by wind kind {:?}", w.kind));
+            return bad(&path, format!("is not used by wind kind {}", kind_name(w.kind)));
         }
         if !given && required.contains(&name) {
             let hint = if name == "profile" { " (or file)" } else { "" };
-            return bad(&path, format!("is required by wind kind {:?}{hint}", w.kind));
+            return bad(&path, format!("is required by wind kind {}{hint}", kind_name(w.kind)));
         }
     }
     let dir = || -> Result<[f64; 3], Invalid> {

@@ -213,7 +213,10 @@ pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
     let mut phase = Phase {
         on_rail: l.rail_length_m > 0.0,
         burning: burnout_s.is_some_and(|b| b > 0.0),
-        gust_origin_m: gust_start.map(|s| if s <= 0.0 { 0.0 } else { f64::NAN }),
+        gust_origin_m: std::array::from_fn(|i| {
+            let at_start = gust_start[i] <= 0.0 || inp.wind.gust_start_alt_m[i] == Some(l.alt_m);
+            if at_start { 0.0 } else { f64::NAN }
+        }),
     };
     // The point mass has no attitude: it uses the linear gust components only, so the angular
     // ones (and their filters) are not generated.
@@ -288,6 +291,20 @@ pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
             continue;
         }
 
+        // Gusts triggered by altitude start at the located crossing; the gust is zero there
+        // with zero slope, so the step need not be repeated.
+        let mut gust_started = false;
+        for (i, alt) in inp.wind.gust_start_alt_m.iter().enumerate() {
+            if let Some(a) = alt.filter(|_| phase.gust_origin_m[i].is_nan()) {
+                let (g0, g1) = (alt_of(&y) - a, alt_of(&y1) - a);
+                if g0 != 0.0 && (g1 == 0.0 || g0.signum() != g1.signum()) {
+                    let te = span.locate(|s| alt_of(s) - a);
+                    phase.gust_origin_m[i] = span.state_at(te)[6];
+                    gust_started = true;
+                }
+            }
+        }
+
         if !apogee_seen && y[5] < 0.0 && y1[5] >= 0.0 {
             apogee_seen = true;
             let ta = span.locate(|s| s[5]);
@@ -314,6 +331,9 @@ pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
         }
         rec.max.update(inp, t1, &y1, &aux1);
         (t, y, f0) = (t1, y1, f1);
+        if gust_started {
+            f0 = eval(inp, env, phase, t, &y).0;
+        }
 
         if inp.termination.time_s == Some(t) {
             return Ok(finish(inp, env, rec, (EndEvent::Time, t, &y), &span, phase));

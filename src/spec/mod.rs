@@ -276,7 +276,12 @@ pub struct WindSpec {
     pub name: String,
     /// Model.
     pub kind: WindKind,
-    /// Wind speed (constant), or the speed at `ref_height_m` (power law).
+    /// Named parameter set, expanded when the campaign is loaded (see [`WindPreset`]); keys
+    /// given explicitly win over the preset's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub preset: Option<WindPreset>,
+    /// Wind speed (constant); the speed at `ref_height_m` (power law, log law); W20, the speed
+    /// at 20 ft above ground (MIL-F-8785C shear).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub speed_mps: Option<f64>,
     /// Direction the wind blows from, clockwise from north.
@@ -423,8 +428,12 @@ pub enum GustShapeSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GustSpec {
-    /// Time the gust starts.
-    pub start_s: f64,
+    /// Time the gust starts (give this or `start_agl_m`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start_s: Option<f64>,
+    /// Height above ground whose first crossing (up or down) starts the gust.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start_agl_m: Option<f64>,
     /// Distance flown through the air over which the gust builds up (d_m).
     pub length_m: f64,
     /// Gust amplitude (air velocity along the +axis once built up).
@@ -434,6 +443,34 @@ pub struct GustSpec {
     /// Shape.
     #[serde(default)]
     pub shape: GustShapeSpec,
+}
+
+/// Named wind parameter sets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WindPreset {
+    /// The rural planetary boundary layer of Nahon (UTIAS TN 240, 1983; seed 002), for
+    /// `kind: power_law`: n = 0.16, gradient height h_G = 305 m, gradient wind W_G = 20.1 m/s
+    /// (`speed_mps: 20.1, ref_height_m: 305, exponent: 0.16, cap_height_m: 305`).
+    NahonRural,
+}
+
+impl WindSpec {
+    /// Fills the keys of the preset that are not given. Returns the name of a key that the
+    /// preset cannot serve (a preset for another kind).
+    pub fn expand_preset(&mut self) -> Result<(), &'static str> {
+        match (self.preset.take(), self.kind) {
+            (None, _) => Ok(()),
+            (Some(WindPreset::NahonRural), WindKind::PowerLaw) => {
+                self.speed_mps.get_or_insert(20.1);
+                self.ref_height_m.get_or_insert(305.0);
+                self.exponent.get_or_insert(0.16);
+                self.cap_height_m.get_or_insert(305.0);
+                Ok(())
+            }
+            (Some(WindPreset::NahonRural), _) => Err("nahon_rural is a preset of kind power_law"),
+        }
+    }
 }
 
 /// Height reference of a tabulated profile.

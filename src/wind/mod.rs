@@ -93,8 +93,11 @@ pub struct WindField {
     pub mean: MeanWind,
     /// Downburst, added to the mean wind.
     pub downburst: Option<discrete::Downburst>,
-    /// Discrete gusts indexed by axis (u, v, w).
+    /// Discrete gusts indexed by axis (u, v, w). A gust triggered by altitude has an infinite
+    /// `start_s` and its trigger in `gust_start_alt_m`.
     pub gusts: [Option<discrete::OneCosineGust>; 3],
+    /// Altitude above mean sea level whose first crossing starts each axis's gust, m.
+    pub gust_start_alt_m: [Option<f64>; 3],
     /// Continuous turbulence.
     pub turbulence: Option<realisation::TurbulenceConfig>,
 }
@@ -103,7 +106,13 @@ impl WindField {
     /// Still air.
     #[must_use]
     pub fn calm() -> Self {
-        WindField { mean: MeanWind::None, downburst: None, gusts: [None; 3], turbulence: None }
+        WindField {
+            mean: MeanWind::None,
+            downburst: None,
+            gusts: [None; 3],
+            gust_start_alt_m: [None; 3],
+            turbulence: None,
+        }
     }
 
     /// The steady part (mean wind and downburst), NED m/s, at a position north and east of the

@@ -1,8 +1,8 @@
 //! One run's realisation of continuous turbulence on its fixed time grid.
 //!
 //! The shaping filters of [`super::turbulence::Turbulence`] advance by one grid interval
-//! `grid_dt_s` at a time, each interval drawing one white-noise sample per axis from the run's
-//! turbulence streams (`turbulence:u`, `:v`, `:w`, `:p` of the run's seed and index). The grid
+//! `grid_dt_s` at a time, each interval drawing its fixed number of standard-normal samples per
+//! axis (one per filter state, see that module) from the run's turbulence streams (`turbulence:u`, `:v`, `:w`, `:p` of the run's seed and index). The grid
 //! is independent of the integrator: whatever the integration step, the same random inputs
 //! enter the filters. Each grid interval uses the airspeed and height of the query that first
 //! needs it (the vehicle state at that time), so intensities and scale lengths follow the

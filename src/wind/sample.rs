@@ -158,8 +158,15 @@ pub fn sample_path(
                 }
             }
             for (i, g) in field.gusts.iter().enumerate() {
-                if let Some(g) = g.filter(|g| g.has_started(t)) {
-                    gust[i] = g.velocity_mps(path.airspeed_mps * (t - g.start_s));
+                // Start time: given, or when the path's altitude reaches the trigger altitude.
+                let start = |g: &super::discrete::OneCosineGust| match field.gust_start_alt_m[i] {
+                    Some(a) if climb != 0.0 => Some((a - path.start_alt_m) / climb).filter(|t| *t >= 0.0),
+                    Some(a) => (a == path.start_alt_m).then_some(0.0),
+                    None => Some(g.start_s),
+                };
+                if let Some((g, t0)) = g.and_then(|g| start(&g).map(|t0| (g, t0))).filter(|(_, t0)| t >= *t0)
+                {
+                    gust[i] = g.velocity_mps(path.airspeed_mps * (t - t0));
                     for j in 0..3 {
                         wind[j] += gust[i] * axes[i][j];
                     }
@@ -200,6 +207,7 @@ mod tests {
             },
             downburst: None,
             turbulence: None,
+            gust_start_alt_m: [None; 3],
             gusts: [
                 None,
                 None,
