@@ -21,6 +21,7 @@ pub mod plan;
 pub mod rng;
 pub mod sim;
 pub mod spec;
+pub mod stats;
 pub mod table;
 pub mod wind;
 

@@ -85,8 +85,12 @@ fn the_spec_hash_covers_data_file_contents() {
     assert!(text(&out).contains("different campaign spec"), "{}", text(&out));
 }
 
-fn simulate_yaml(dir: &std::path::Path, yaml: &str) -> Vec<sortie::sim::RunOutput> {
-    let c = write_campaign(dir, "g.yaml", yaml);
+/// Simulates the `BALL` campaign in still air and in one more wind scenario (a YAML flow
+/// mapping), returning both outputs.
+fn calm_and(scenario: &str) -> Vec<sortie::sim::RunOutput> {
+    let t = tempdir();
+    let yaml = format!("{BALL}winds:\n  - {{ name: calm, kind: none }}\n  - {scenario}\n");
+    let c = write_campaign(t.path(), "g.yaml", &yaml);
     let loaded = sortie::io::load::load_campaign(&c, &[]).unwrap();
     (0..loaded.plan.total_runs())
         .map(|i| sortie::sim::simulate(&loaded.plan.run(i).inputs.unwrap()).unwrap())
@@ -106,11 +110,9 @@ output: { trajectories: { every_s: 0.5 } }
 
 #[test]
 fn a_discrete_gust_acts_from_its_start_time_only() {
-    let t = tempdir();
-    let yaml = format!(
-        "{BALL}winds:\n  - {{ name: calm, kind: none }}\n  - {{ name: gust, kind: none, gusts: [{{ start_s: 2.0, length_m: 50, amplitude_mps: -15, axis: u }}] }}\n"
+    let out = calm_and(
+        "{ name: gust, kind: none, gusts: [{ start_s: 2.0, length_m: 50, amplitude_mps: -15, axis: u }] }",
     );
-    let out = simulate_yaml(t.path(), &yaml);
     let (calm, gust) = (&out[0].trajectory, &out[1].trajectory);
     for (a, b) in calm.iter().zip(gust).take_while(|(a, _)| a.t_s <= 2.0) {
         assert_eq!(a, b, "identical before the gust starts");
@@ -125,11 +127,9 @@ fn a_discrete_gust_acts_from_its_start_time_only() {
 
 #[test]
 fn a_downburst_pushes_the_flight_down_and_out() {
-    let t = tempdir();
-    let yaml = format!(
-        "{BALL}winds:\n  - {{ name: calm, kind: none }}\n  - {{ name: burst, kind: none, downburst: {{ center_n_m: 300, center_e_m: 0, radius_m: 500, peak_outflow_mps: 20, peak_outflow_agl_m: 100 }} }}\n"
+    let out = calm_and(
+        "{ name: burst, kind: none, downburst: { center_n_m: 300, center_e_m: 0, radius_m: 500, peak_outflow_mps: 20, peak_outflow_agl_m: 100 } }",
     );
-    let out = simulate_yaml(t.path(), &yaml);
     let (c, b) = (&out[0].summary, &out[1].summary);
     assert!(b.apogee_alt_m < c.apogee_alt_m - 5.0, "{} vs {}", b.apogee_alt_m, c.apogee_alt_m);
     assert!(b.flight_time_s < c.flight_time_s);
@@ -233,11 +233,9 @@ fn turbulence_disperses_the_impact_reproducibly() {
 
 #[test]
 fn a_gust_triggered_by_altitude_starts_at_the_crossing() {
-    let t = tempdir();
-    let yaml = format!(
-        "{BALL}winds:\n  - {{ name: calm, kind: none }}\n  - {{ name: gust, kind: none, gusts: [{{ start_agl_m: 80.0, length_m: 30, amplitude_mps: 8, axis: w }}] }}\n"
+    let out = calm_and(
+        "{ name: gust, kind: none, gusts: [{ start_agl_m: 80.0, length_m: 30, amplitude_mps: 8, axis: w }] }",
     );
-    let out = simulate_yaml(t.path(), &yaml);
     let (calm, gust) = (&out[0].trajectory, &out[1].trajectory);
     let cross = calm.iter().position(|p| p.alt_m > 80.0).unwrap();
     assert!(cross > 2);

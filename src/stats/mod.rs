@@ -1,0 +1,1 @@
+//! Dispersion statistics (in progress: not yet used).
