@@ -9,9 +9,10 @@
 //!
 //! Input is **geometric** altitude above mean sea level, converted to geopotential altitude
 //! H = r0 z / (r0 + z) before the layer equations (feeding z straight into them is a classic
-//! bug worth 2.4 % of pressure at 32 km). Between 80 and 86 km the kinetic temperature differs
-//! from the molecular-scale temperature by the factor M/M0 >= 0.99958; that factor is ignored
-//! here (it changes the speed of sound by < 0.03 %), pressure and density are exact.
+//! bug worth 2.4 % of pressure at 32 km). Between 80 and 86 km the kinetic temperature is the
+//! molecular-scale temperature T_M times M/M0 (US76 Table 8, 0.5 km steps, interpolated
+//! linearly; 1 below 80 km). As in the standard, pressure, density and speed of sound follow
+//! from T_M, and the reported temperature and the viscosity use the kinetic temperature.
 //!
 //! Outside the model range: below the sea-level base the first layer's lapse rate continues
 //! (as ISO 2533 does down to -2 km); above 86 km the atmosphere is continued as isothermal at
@@ -99,8 +100,28 @@ impl Us1976 {
     #[must_use]
     pub fn at(&self, alt_m: f64) -> AirState {
         let (t_std, p) = Self::standard_t_p(Self::geopotential_m(alt_m));
-        air(t_std + self.temperature_offset_k, p)
+        let t_m = t_std + self.temperature_offset_k;
+        let mut a = air(t_m, p);
+        if alt_m > 80_000.0 {
+            let t = t_m * molecular_weight_ratio(alt_m);
+            a.temperature_k = t;
+            a.viscosity_pa_s = 1.458e-6 * t * t.sqrt() / (t + 110.4);
+        }
+        a
     }
+}
+
+/// M/M0 between 80 and 86 km geometric altitude, every 0.5 km (US76 Table 8).
+const M_RATIO: [f64; 13] = [
+    1.0, 0.999996, 0.999989, 0.999971, 0.999941, 0.999909, 0.999870, 0.999829, 0.999786, 0.999741, 0.999694,
+    0.999641, 0.999579,
+];
+
+/// Ratio of the molecular weight of air to its sea-level value at `alt_m` (geometric).
+fn molecular_weight_ratio(alt_m: f64) -> f64 {
+    let x = ((alt_m - 80_000.0) / 500.0).clamp(0.0, 12.0);
+    let i = (x.floor() as usize).min(11);
+    M_RATIO[i] + (x - i as f64) * (M_RATIO[i + 1] - M_RATIO[i])
 }
 
 /// Air properties from temperature (K) and pressure (Pa) by the ideal gas law and Sutherland's
@@ -204,7 +225,9 @@ mod tests {
     /// Reference values at geometric altitude: computed from the US76 equations by the project's
     /// reference notes and agreeing with the published PDAS/Carmichael US76 tables (every
     /// pressure within 7e-5 relative, T, rho and a within their rounding): (z_m, T_K, p_Pa, rho, a).
-    const REFERENCE: [(f64, f64, f64, f64, f64); 9] = [
+    /// The 84 km row is computed here from the layer equations and Table 8's M/M0 = 0.999786
+    /// (kinetic T = 190.841 K x 0.999786); we had no copy of the printed table to check it.
+    const REFERENCE: [(f64, f64, f64, f64, f64); 10] = [
         (0.0, 288.150, 101_325.0, 1.22500, 340.29),
         (1_000.0, 281.651, 89_876.0, 1.11166, 336.43),
         (5_000.0, 255.676, 54_048.0, 0.73643, 320.55),
@@ -213,7 +236,8 @@ mod tests {
         (32_000.0, 228.490, 889.06, 0.013555, 303.02),
         (47_000.0, 269.684, 115.85, 1.4965e-3, 329.21),
         (71_000.0, 216.846, 4.4796, 7.1965e-5, 295.20),
-        (86_000.0, 186.946, 0.37338, 6.9578e-6, 274.10),
+        (84_000.0, 190.800, 0.53104, 9.6939e-6, 276.94),
+        (86_000.0, 186.867, 0.37338, 6.9578e-6, 274.10),
     ];
 
     #[test]
