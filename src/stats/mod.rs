@@ -1,1 +1,1 @@
-//! Dispersion statistics (in progress: not yet used).
+//! Dispersion statistics (in progress).
