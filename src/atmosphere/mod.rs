@@ -225,8 +225,9 @@ mod tests {
     /// Reference values at geometric altitude: computed from the US76 equations by the project's
     /// reference notes and agreeing with the published PDAS/Carmichael US76 tables (every
     /// pressure within 7e-5 relative, T, rho and a within their rounding): (z_m, T_K, p_Pa, rho, a).
-    /// The 84 km row is computed here from the layer equations and Table 8's M/M0 = 0.999786
-    /// (kinetic T = 190.841 K x 0.999786); we had no copy of the printed table to check it.
+    /// The 84 km row is computed from the layer equations and Table 8's M/M0 = 0.999786
+    /// (kinetic T = 190.841 K x 0.999786); its pressure and density agree with an independent
+    /// public transcription of the US76 table (0.53105 Pa, 9.6940e-6 kg/m³) to its 5 digits.
     const REFERENCE: [(f64, f64, f64, f64, f64); 10] = [
         (0.0, 288.150, 101_325.0, 1.22500, 340.29),
         (1_000.0, 281.651, 89_876.0, 1.11166, 336.43),

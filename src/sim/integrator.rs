@@ -79,12 +79,8 @@ impl StepSpan {
     pub fn locate(&self, g: impl Fn(&State) -> f64) -> f64 {
         let (mut a, mut b) = (self.t0, self.t1);
         let ga = g(&self.y0);
-        if g(&self.y1) == 0.0 {
-            // Still search: the first zero may be earlier, but an exact zero at the end is a
-            // valid root when the start is not.
-            if ga == 0.0 {
-                return a;
-            }
+        if ga == 0.0 {
+            return a;
         }
         let sa = ga.signum();
         for _ in 0..200 {
