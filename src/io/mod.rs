@@ -20,6 +20,7 @@
 //! complete file that the resumed campaign rewrites with identical bytes.
 
 pub mod csv;
+pub mod dataset;
 pub mod load;
 pub mod parquet;
 pub mod store;

@@ -1,0 +1,146 @@
+//! Reading a results dataset folder (`runs/`) back into memory, column by column.
+//!
+//! Only the requested columns are decoded (Parquet projection), so summarising a million-run
+//! campaign touches a few megabytes per metric. Numeric columns of any integer or float type
+//! come back as f64 with None for nulls; string columns as owned strings. Part files are read
+//! in name order, which is run-index order.
+
+use super::{IoError, file_err};
+use arrow_array::{Array, RecordBatch, StringArray};
+use arrow_schema::DataType;
+use parquet::arrow::ProjectionMask;
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// One column read from a dataset.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Column {
+    /// Numbers (nulls as None).
+    Number(Vec<Option<f64>>),
+    /// Strings (nulls as None).
+    Text(Vec<Option<String>>),
+}
+
+impl Column {
+    /// Number of rows.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        match self {
+            Column::Number(v) => v.len(),
+            Column::Text(v) => v.len(),
+        }
+    }
+
+    /// Whether there are no rows.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The value of row `i` as text (numbers formatted), for grouping keys.
+    #[must_use]
+    pub fn key(&self, i: usize) -> String {
+        match self {
+            Column::Number(v) => v[i].map_or_else(|| "null".into(), |x| x.to_string()),
+            Column::Text(v) => v[i].clone().unwrap_or_else(|| "null".into()),
+        }
+    }
+}
+
+/// Columns read from a dataset, by name.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Table {
+    /// The columns.
+    pub columns: BTreeMap<String, Column>,
+    /// Number of rows.
+    pub rows: usize,
+}
+
+fn part_files(dir: &Path) -> Result<Vec<PathBuf>, IoError> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(file_err(dir))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "parquet"))
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+fn append(col: &mut Column, batch: &RecordBatch, name: &str, path: &Path) -> Result<(), IoError> {
+    let a = batch.column_by_name(name).expect("projected");
+    let bad = |m: String| IoError::Corrupt { path: path.to_path_buf(), message: m };
+    match col {
+        Column::Text(v) => {
+            let s = a
+                .as_any()
+                .downcast_ref::<StringArray>()
+                .ok_or_else(|| bad(format!("{name} is not a string column")))?;
+            v.extend(s.iter().map(|x| x.map(str::to_string)));
+        }
+        Column::Number(v) => {
+            let f =
+                arrow_cast_f64(a.as_ref()).ok_or_else(|| bad(format!("{name} is not a numeric column")))?;
+            v.extend(f);
+        }
+    }
+    Ok(())
+}
+
+/// Numeric arrays as f64.
+fn arrow_cast_f64(a: &dyn Array) -> Option<Vec<Option<f64>>> {
+    use arrow_array::{Float64Array, Int64Array, UInt32Array, UInt64Array};
+    let any = a.as_any();
+    if let Some(x) = any.downcast_ref::<Float64Array>() {
+        return Some(x.iter().collect());
+    }
+    if let Some(x) = any.downcast_ref::<UInt64Array>() {
+        return Some(x.iter().map(|v| v.map(|v| v as f64)).collect());
+    }
+    if let Some(x) = any.downcast_ref::<Int64Array>() {
+        return Some(x.iter().map(|v| v.map(|v| v as f64)).collect());
+    }
+    if let Some(x) = any.downcast_ref::<UInt32Array>() {
+        return Some(x.iter().map(|v| v.map(f64::from)).collect());
+    }
+    None
+}
+
+/// Reads the named columns of every part file in `dir`. A name that no file has is an
+/// error listing the available columns.
+pub fn read_columns(dir: &Path, names: &[&str]) -> Result<Table, IoError> {
+    let mut table = Table::default();
+    for path in part_files(dir)? {
+        let file = std::fs::File::open(&path).map_err(file_err(&path))?;
+        let corrupt = |e: parquet::errors::ParquetError| IoError::Corrupt {
+            path: path.clone(),
+            message: e.to_string(),
+        };
+        let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(corrupt)?;
+        let schema = builder.schema().clone();
+        let mut indices = Vec::new();
+        for n in names {
+            let Some((i, f)) = schema.column_with_name(n) else {
+                let have: Vec<&str> = schema.fields().iter().map(|f| f.name().as_str()).collect();
+                return Err(IoError::Corrupt {
+                    path: path.clone(),
+                    message: format!("no column `{n}`; the columns are {}", have.join(", ")),
+                });
+            };
+            indices.push(i);
+            table.columns.entry(n.to_string()).or_insert_with(|| match f.data_type() {
+                DataType::Utf8 | DataType::LargeUtf8 => Column::Text(Vec::new()),
+                _ => Column::Number(Vec::new()),
+            });
+        }
+        let mask = ProjectionMask::roots(builder.parquet_schema(), indices);
+        for batch in builder.with_projection(mask).build().map_err(corrupt)? {
+            let batch = batch.map_err(|e| IoError::Corrupt { path: path.clone(), message: e.to_string() })?;
+            for n in names {
+                append(table.columns.get_mut(*n).expect("inserted"), &batch, n, &path)?;
+            }
+            table.rows += batch.num_rows();
+        }
+    }
+    Ok(table)
+}
