@@ -190,3 +190,51 @@ fn status_reports_counts() {
     }
     assert_eq!(sortie(t.path(), &["status", "nowhere"]).status.code(), Some(2));
 }
+
+#[test]
+fn summarize_reports_groups_failures_and_requirements() {
+    let t = tempdir();
+    let c = campaign("quickstart.yaml");
+    sortie_ok(
+        t.path(),
+        &[
+            "run",
+            c.to_str().unwrap(),
+            "--out",
+            "s",
+            "--set",
+            "runs=40",
+            "--set",
+            "integrator.dt_s=0.05",
+            "--set",
+            "dispersions[0].normal.std=5",
+        ],
+    );
+    let out = sortie_ok(
+        t.path(),
+        &[
+            "summarize",
+            "s",
+            "--metrics",
+            "apogee_alt_m,impact_range_m",
+            "--require",
+            "impact_range_m < 1e9",
+            "--resamples",
+            "50",
+        ],
+    );
+    let s = text(&out);
+    assert!(s.contains("grid_cell=0,wind_scenario=calm: 40 runs"), "{s}");
+    assert!(s.contains("CEP50"), "{s}");
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(t.path().join("s/summary.json")).unwrap()).unwrap();
+    let g = &v["groups"][0];
+    let failed = g["failed"].as_u64().unwrap();
+    assert!(failed > 0 && g["ok"].as_u64().unwrap() + failed == 40);
+    assert!(g["failure_messages"][0][0].as_str().unwrap().contains("vehicle.dry_mass_kg"));
+    // Failed runs count against a requirement every flown run meets.
+    assert_eq!(g["requirements"][0]["check"]["failures"].as_u64(), Some(failed));
+    let b = read_dataset_file(&t.path().join("s/summary.parquet"));
+    assert_eq!(str_column(&b, "metric").len(), 4);
+    assert!(f64_column(&b, "p99").iter().all(|v| v.is_some()));
+}

@@ -62,4 +62,29 @@ fn polars_pandas_and_duckdb_read_the_results() {
         let m = r["mean_impact_range_m"].as_f64().unwrap();
         assert!((m - mean).abs() <= 1e-9 * mean, "{reader}: {m} vs {mean}");
     }
+
+    // `sortie summarize` and polars agree on per-scenario statistics to 1e-9 relative.
+    sortie_ok(
+        t.path(),
+        &["summarize", "py", "--by", "wind_scenario", "--metrics", "impact_range_m", "--resamples", "50"],
+    );
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
+    let groups = s["groups"].as_array().unwrap();
+    assert_eq!(groups.len(), 2);
+    for g in groups {
+        let wind = g["group"].as_str().unwrap().strip_prefix("wind_scenario=").unwrap();
+        let m = &g["metrics"][0];
+        assert_eq!(m["metric"], "impact_range_m");
+        let py = &v["polars"]["by_wind"][wind];
+        let close = |a: &serde_json::Value, b: &serde_json::Value, what: &str| {
+            let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+            assert!((a - b).abs() <= 1e-9 * b.abs(), "{wind} {what}: sortie {a} vs polars {b}");
+        };
+        close(&m["summary"]["mean"], &py["mean"], "mean");
+        close(&m["summary"]["std"], &py["std"], "std");
+        let pct = m["summary"]["percentiles"].as_array().unwrap();
+        close(&pct.iter().find(|p| p["percent"] == 50.0).unwrap()["value"], &py["p50"], "p50");
+        close(&pct.iter().find(|p| p["percent"] == 99.0).unwrap()["value"], &py["p99"], "p99");
+    }
 }

@@ -110,6 +110,43 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Dispersion statistics of a results directory, per group: printed, and written as
+    /// DIR/summary.parquet (one row per group and metric) and DIR/summary.json.
+    Summarize {
+        /// The results directory.
+        dir: PathBuf,
+        /// Grouping columns of the run table [default: grid_cell,wind_scenario]; `none` for one
+        /// group.
+        #[arg(long, value_delimiter = ',')]
+        by: Vec<String>,
+        /// Metric columns [default: every summary metric].
+        #[arg(long, value_delimiter = ',')]
+        metrics: Vec<String>,
+        /// Percentiles of every metric.
+        #[arg(long, value_delimiter = ',', default_value = "1,5,50,95,99")]
+        percentiles: Vec<f64>,
+        /// A requirement to check by order statistics, e.g. "impact_range_m < 45000" (repeatable).
+        #[arg(long = "require")]
+        requirements: Vec<String>,
+        /// Reliability p the requirements must be demonstrated at.
+        #[arg(long, default_value_t = 0.9973)]
+        reliability: f64,
+        /// Confidence c of the requirement demonstration.
+        #[arg(long, default_value_t = 0.9)]
+        req_confidence: f64,
+        /// Failures allowed in the runs-needed figure.
+        #[arg(long, default_value_t = 0)]
+        planned_failures: u64,
+        /// Bootstrap resamples of the confidence intervals.
+        #[arg(long, default_value_t = 1000)]
+        resamples: usize,
+        /// Two-sided confidence of the intervals.
+        #[arg(long, default_value_t = 0.95)]
+        confidence: f64,
+        /// Output prefix [default: DIR/summary]: writes PREFIX.parquet and PREFIX.json.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Wind scenario tools.
     Wind {
         #[command(subcommand)]

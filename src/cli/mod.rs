@@ -21,9 +21,12 @@ use args::{CampaignArgs, Cli, Command, WindCommand};
 use clap::Parser;
 use sortie::exec::{self, NoProgress, Options};
 use sortie::io::load::{Loaded, load_campaign, parse_override};
-use sortie::io::parquet::{plan_batch, plan_schema, wind_sample_batch, write_file, writer_properties};
+use sortie::io::parquet::{
+    plan_batch, plan_schema, summary_batch, wind_sample_batch, write_file, writer_properties,
+};
 use sortie::io::store::{self, Store};
 use sortie::plan::{Plan, spec_hash};
+use sortie::stats::campaign::{GroupSummary, Options as SummaryOptions, Requirement, RunsView, summarize};
 use sortie::wind::sample::{StraightPath, sample_path};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -161,6 +164,122 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
             );
             Ok(ExitCode::SUCCESS)
         }
+        Command::Summarize {
+            dir,
+            by,
+            metrics,
+            percentiles,
+            requirements,
+            reliability,
+            req_confidence,
+            planned_failures,
+            resamples,
+            confidence,
+            out,
+        } => {
+            let status = store::status(&dir).with_context(|| format!("reading {}", dir.display()))?;
+            let seed = store::read_spec(&dir)?.spec.seed;
+            let runs_dir = dir.join(store::RUNS_DIR);
+            let available = sortie::io::dataset::column_names(&runs_dir)?;
+            anyhow::ensure!(!available.is_empty(), "{} has no finished runs yet", dir.display());
+            let by: Vec<String> = match by.as_slice() {
+                [] => vec!["grid_cell".into(), "wind_scenario".into()],
+                [n] if n == "none" => Vec::new(),
+                b => b.to_vec(),
+            };
+            let requirements = requirements
+                .iter()
+                .map(|r| Requirement::parse(r))
+                .collect::<Result<Vec<_>, String>>()
+                .map_err(anyhow::Error::msg)?;
+            let metrics: Vec<String> = if metrics.is_empty() {
+                sortie::sim::SUMMARY_COLUMNS
+                    .iter()
+                    .map(|s| s.to_string())
+                    .filter(|m| available.contains(m))
+                    .collect()
+            } else {
+                metrics
+            };
+            let mut names: Vec<&str> = vec!["status", "message"];
+            names.extend(by.iter().map(String::as_str));
+            names.extend(metrics.iter().map(String::as_str));
+            names.extend(requirements.iter().map(|r| r.metric.as_str()));
+            names.extend(
+                ["impact_n_m", "impact_e_m", "impact_downrange_m", "impact_crossrange_m"]
+                    .iter()
+                    .filter(|c| available.iter().any(|a| a == *c)),
+            );
+            names.sort_unstable();
+            names.dedup();
+            let table = sortie::io::dataset::read_columns(&runs_dir, &names)?;
+            let group = table.group_labels(&by);
+            let ok: Vec<bool> = table
+                .texts("status")
+                .context("status column")?
+                .iter()
+                .map(|s| s.as_deref() == Some("ok"))
+                .collect();
+            let message = table.texts("message").context("message column")?.to_vec();
+            let mut cols: Vec<String> = metrics.clone();
+            for extra in ["impact_n_m", "impact_e_m", "impact_downrange_m", "impact_crossrange_m"] {
+                if !cols.iter().any(|c| c == extra) && available.iter().any(|a| a == extra) {
+                    cols.push(extra.to_string());
+                }
+            }
+            for r in &requirements {
+                if !cols.contains(&r.metric) {
+                    cols.push(r.metric.clone());
+                }
+            }
+            let metric_cols: Vec<(String, Vec<Option<f64>>)> = cols
+                .iter()
+                .map(|m| {
+                    Ok((
+                        m.clone(),
+                        table.numbers(m).with_context(|| format!("`{m}` is not a numeric column"))?.to_vec(),
+                    ))
+                })
+                .collect::<Result<_>>()?;
+            let view = RunsView { group: &group, ok: &ok, message: &message, metrics: &metric_cols };
+            let opts = SummaryOptions {
+                percents: percentiles.clone(),
+                resamples,
+                confidence,
+                seed,
+                requirements,
+                reliability,
+                requirement_confidence: req_confidence,
+                planned_failures,
+                top_messages: 5,
+            };
+            let mut groups = summarize(&view, &opts)?;
+            // The extra impact columns serve the dispersion; list only the metrics asked for.
+            for g in &mut groups {
+                g.metrics.retain(|m| metrics.contains(&m.metric));
+            }
+            print!("{}", describe_summary(&status.name, &groups, &percentiles));
+            let prefix = out.unwrap_or_else(|| dir.join("summary"));
+            let json = serde_json::json!({
+                "campaign": status.name,
+                "spec_hash": status.spec_hash,
+                "group_by": by,
+                "percentiles": percentiles,
+                "confidence": confidence,
+                "groups": groups,
+            });
+            let jpath = prefix.with_extension("json");
+            std::fs::write(&jpath, serde_json::to_vec_pretty(&json)?)
+                .with_context(|| format!("writing {}", jpath.display()))?;
+            let ppath = prefix.with_extension("parquet");
+            let batch = summary_batch(&groups, &percentiles)?;
+            let file =
+                std::fs::File::create(&ppath).with_context(|| format!("writing {}", ppath.display()))?;
+            let props = parquet::file::properties::WriterProperties::builder().build();
+            write_file(file, batch.schema(), props, [batch])?;
+            note!("summary -> {} and {}", ppath.display(), jpath.display());
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Bench { campaign } => {
             let loaded = load(&campaign)?;
             bench(&loaded)
@@ -213,6 +332,76 @@ fn describe(plan: &Plan) -> String {
     match &s.output.trajectories {
         Some(t) => o += &format!("  outputs: run summaries, trajectories every {} s\n", t.every_s),
         None => o += "  outputs: run summaries\n",
+    }
+    o
+}
+
+fn describe_summary(name: &str, groups: &[GroupSummary], percents: &[f64]) -> String {
+    let mut o = format!("campaign {name}: {} groups\n", groups.len());
+    for g in groups {
+        o += &format!("\n{}: {} runs, {} ok, {} failed\n", g.group, g.runs, g.ok, g.failed);
+        for (m, n) in &g.failure_messages {
+            o += &format!("  failed x{n}: {m}\n");
+        }
+        let ps: Vec<String> = percents.iter().map(|p| format!("p{p}")).collect();
+        o += &format!(
+            "  {:<22} {:>12} {:>27} {:>12} {}\n",
+            "metric",
+            "mean",
+            "mean CI",
+            "std",
+            ps.iter().map(|p| format!("{p:>12}")).collect::<String>()
+        );
+        for m in &g.metrics {
+            let s = &m.summary;
+            let ci = m.mean_ci.map_or("-".to_string(), |c| format!("[{:.6}, {:.6}]", c.lo, c.hi));
+            let std = s.std.map_or("-".into(), |v| format!("{v:.6}"));
+            let pv: String = s.percentiles.iter().map(|p| format!(" {:>12.6}", p.value)).collect();
+            o += &format!("  {:<22} {:>12.6} {:>27} {:>12}{pv}\n", m.metric, s.mean, ci, std);
+        }
+        if let Some(d) = &g.impact {
+            let e = &d.sigma_ellipses;
+            o += &format!(
+                "  impact: mean point N {:.1} m, E {:.1} m; 1/2/3-sigma ellipse semi-axes {:.1}x{:.1} / {:.1}x{:.1} / {:.1}x{:.1} m, major axis azimuth {:.1} deg\n",
+                d.mean_m[0],
+                d.mean_m[1],
+                e[0].semi_major_m,
+                e[0].semi_minor_m,
+                e[1].semi_major_m,
+                e[1].semi_minor_m,
+                e[2].semi_major_m,
+                e[2].semi_minor_m,
+                d.axes.major_axis_rad.to_degrees()
+            );
+            o += &format!(
+                "  impact: CEP50 {:.1} m empirical, {:.1} m from the covariance; R90 {:.1} m, R95 {:.1} m, R99 {:.1} m (about the mean point)\n",
+                d.about_mean.cep50_m,
+                d.cep50_normal_m,
+                d.about_mean.r90_m,
+                d.about_mean.r95_m,
+                d.about_mean.r99_m
+            );
+        }
+        if let Some([dr, cr]) = g.downrange_crossrange_std_m {
+            o += &format!("  impact: downrange std {dr:.1} m, crossrange std {cr:.1} m\n");
+        }
+        for r in &g.requirements {
+            let c = &r.check;
+            o += &format!(
+                "  requirement {} {} {}: {} of {} runs fail; reliability {:.5} demonstrated at {:.0} % confidence: {} (needs {} runs with {} failures for {})\n",
+                r.requirement.metric,
+                r.requirement.op,
+                r.requirement.threshold,
+                c.failures,
+                c.runs,
+                c.demonstrated_reliability,
+                100.0 * c.confidence,
+                if c.demonstrated { "yes" } else { "no" },
+                c.runs_needed,
+                c.planned_failures,
+                c.reliability
+            );
+        }
     }
     o
 }

@@ -106,6 +106,49 @@ fn arrow_cast_f64(a: &dyn Array) -> Option<Vec<Option<f64>>> {
     None
 }
 
+impl Table {
+    /// A group label per row from the columns `by` (`col=value` joined by commas; "all" when
+    /// `by` is empty).
+    #[must_use]
+    pub fn group_labels(&self, by: &[String]) -> Vec<String> {
+        (0..self.rows)
+            .map(|i| {
+                if by.is_empty() {
+                    return "all".to_string();
+                }
+                by.iter().map(|c| format!("{c}={}", self.columns[c].key(i))).collect::<Vec<_>>().join(",")
+            })
+            .collect()
+    }
+
+    /// The column `name` as numbers (None if absent or textual).
+    #[must_use]
+    pub fn numbers(&self, name: &str) -> Option<&[Option<f64>]> {
+        match self.columns.get(name)? {
+            Column::Number(v) => Some(v),
+            Column::Text(_) => None,
+        }
+    }
+
+    /// The column `name` as text (None if absent or numeric).
+    #[must_use]
+    pub fn texts(&self, name: &str) -> Option<&[Option<String>]> {
+        match self.columns.get(name)? {
+            Column::Text(v) => Some(v),
+            Column::Number(_) => None,
+        }
+    }
+}
+
+/// The column names of the first part file in `dir` (empty for an empty dataset).
+pub fn column_names(dir: &Path) -> Result<Vec<String>, IoError> {
+    let Some(path) = part_files(dir)?.into_iter().next() else { return Ok(Vec::new()) };
+    let file = std::fs::File::open(&path).map_err(file_err(&path))?;
+    let b = ParquetRecordBatchReaderBuilder::try_new(file)
+        .map_err(|e| IoError::Corrupt { path: path.clone(), message: e.to_string() })?;
+    Ok(b.schema().fields().iter().map(|f| f.name().clone()).collect())
+}
+
 /// Reads the named columns of every part file in `dir`. A name that no file has is an
 /// error listing the available columns.
 pub fn read_columns(dir: &Path, names: &[&str]) -> Result<Table, IoError> {

@@ -220,6 +220,54 @@ pub fn wind_sample_batch(
     RecordBatch::try_new(Arc::new(Schema::new(fields)), arrays)
 }
 
+/// The summary table of `sortie summarize`: one row per group and metric.
+pub fn summary_batch(
+    groups: &[crate::stats::campaign::GroupSummary],
+    percents: &[f64],
+) -> Result<RecordBatch, arrow_schema::ArrowError> {
+    let pname = |p: f64| format!("p{}", p.to_string().replace('.', "_"));
+    let mut names: Vec<String> =
+        ["count", "missing", "mean", "std", "min", "max", "mean_ci_lo", "mean_ci_hi"]
+            .map(String::from)
+            .to_vec();
+    for p in percents {
+        names.push(pname(*p));
+        names.push(format!("{}_ci_lo", pname(*p)));
+        names.push(format!("{}_ci_hi", pname(*p)));
+    }
+    let mut group = StringBuilder::new();
+    let mut metric = StringBuilder::new();
+    let mut cols: Vec<Float64Builder> = names.iter().map(|_| Float64Builder::new()).collect();
+    for g in groups {
+        for m in &g.metrics {
+            group.append_value(&g.group);
+            metric.append_value(&m.metric);
+            let s = &m.summary;
+            let mut v = vec![
+                Some(s.count as f64),
+                Some(s.missing as f64),
+                Some(s.mean),
+                s.std,
+                Some(s.min),
+                Some(s.max),
+                m.mean_ci.map(|c| c.lo),
+                m.mean_ci.map(|c| c.hi),
+            ];
+            for (p, ci) in s.percentiles.iter().zip(&m.percentile_ci) {
+                v.extend([Some(p.value), ci.map(|c| c.lo), ci.map(|c| c.hi)]);
+            }
+            for (b, x) in cols.iter_mut().zip(v) {
+                b.append_option(x);
+            }
+        }
+    }
+    let mut fields = vec![field("group", DataType::Utf8, false), field("metric", DataType::Utf8, false)];
+    fields.extend(names.iter().map(|n| field(n, DataType::Float64, true)));
+    let mut arrays: Vec<ArrayRef> = vec![Arc::new(group.finish()), Arc::new(metric.finish())];
+    arrays.extend(cols.into_iter().map(|mut b| Arc::new(b.finish()) as ArrayRef));
+    RecordBatch::try_new(Arc::new(Schema::new(fields)), arrays)
+}
+
 /// Writer properties with the campaign metadata.
 #[must_use]
 pub fn writer_properties(plan: &Plan, spec_hash: &str, table: &str) -> WriterProperties {

@@ -114,6 +114,11 @@ fn read_manifest(path: &Path) -> Result<(Vec<ChunkEntry>, u64), IoError> {
     Ok((entries, complete as u64))
 }
 
+/// Reads `spec.json` of a results directory.
+pub fn read_spec(dir: &Path) -> Result<SpecFile, IoError> {
+    read_spec_file(dir)?.ok_or_else(|| IoError::NotResults(dir.to_path_buf()))
+}
+
 fn read_spec_file(dir: &Path) -> Result<Option<SpecFile>, IoError> {
     let path = dir.join(SPEC_FILE);
     match fs::read(&path) {

@@ -10,6 +10,7 @@
 //! - [`reliability`]: requirement checks by order statistics (Hanson and Beard, NASA
 //!   TP-2010-216447): demonstrated reliability, runs needed, failures allowed.
 //! - [`convergence`]: running mean and percentiles with confidence bands versus run count.
+//! - [`campaign`]: all of the above per group of a campaign's runs (`sortie summarize`).
 //! - [`special`]: the special functions these rest on (incomplete beta, error function,
 //!   normal quantile).
 //!
@@ -18,6 +19,7 @@
 //! options) are excluded by these functions and counted, infinite values are rejected.
 
 pub mod bootstrap;
+pub mod campaign;
 pub mod convergence;
 pub mod descriptive;
 pub mod dispersion;

@@ -8,7 +8,9 @@ Prints one JSON object to stdout:
 
 each with keys rows, ok, failed (counts of the `status` values), mean_impact_range_m (mean of
 `impact_range_m` over rows with status "ok", nulls ignored; null when there is none) and
-trajectory_rows (rows of DIR/trajectories, or null when that folder does not exist).
+trajectory_rows (rows of DIR/trajectories, or null when that folder does not exist); the
+polars entry also has by_wind: per wind scenario mean, std, p50 and p99 of impact_range_m
+over ok runs, compared with `sortie summarize`.
 The integration test in tests/main.rs compares these numbers with its own. Any error exits
 non-zero with a message on stderr.
 """
@@ -43,10 +45,25 @@ def with_polars(d):
         "failed": int((runs["status"] == "failed").sum()),
         "mean_impact_range_m": _num(runs.filter(pl.col("status") == "ok")["impact_range_m"].mean()),
         "trajectory_rows": None,
+        "by_wind": {},
     }
     if os.path.isdir(f"{d}/trajectories"):
         _check(d, "trajectories")
         out["trajectory_rows"] = pl.scan_parquet(f"{d}/trajectories/*.parquet").select(pl.len()).collect().item()
+    # Per wind scenario statistics of impact_range_m over ok runs, to check `sortie summarize`
+    # (percentiles by linear interpolation, numpy's and polars' default, Hyndman-Fan type 7).
+    stats = (
+        runs.filter(pl.col("status") == "ok")
+        .group_by("wind_scenario")
+        .agg(
+            pl.col("impact_range_m").mean().alias("mean"),
+            pl.col("impact_range_m").std().alias("std"),
+            pl.col("impact_range_m").quantile(0.5, "linear").alias("p50"),
+            pl.col("impact_range_m").quantile(0.99, "linear").alias("p99"),
+        )
+    )
+    for row in stats.iter_rows(named=True):
+        out["by_wind"][row["wind_scenario"]] = {k: _num(row[k]) for k in ("mean", "std", "p50", "p99")}
     return out
 
 
