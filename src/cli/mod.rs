@@ -388,7 +388,7 @@ fn describe_summary(name: &str, groups: &[GroupSummary], percents: &[f64]) -> St
         for r in &g.requirements {
             let c = &r.check;
             o += &format!(
-                "  requirement {} {} {}: {} of {} runs fail; reliability {:.5} demonstrated at {:.0} % confidence: {} (needs {} runs with {} failures for {})\n",
+                "  requirement {} {} {}: {} of {} runs fail; reliability {:.6} demonstrated at {:.0} % confidence: {} (needs {} runs with {} failures for {})\n",
                 r.requirement.metric,
                 r.requirement.op,
                 r.requirement.threshold,

@@ -6,7 +6,7 @@
 //! in name order, which is run-index order.
 
 use super::{IoError, file_err};
-use arrow_array::{Array, RecordBatch, StringArray};
+use arrow_array::{Array, LargeStringArray, RecordBatch, StringArray, StringViewArray};
 use arrow_schema::DataType;
 use parquet::arrow::ProjectionMask;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
@@ -72,11 +72,17 @@ fn append(col: &mut Column, batch: &RecordBatch, name: &str, path: &Path) -> Res
     let bad = |m: String| IoError::Corrupt { path: path.to_path_buf(), message: m };
     match col {
         Column::Text(v) => {
-            let s = a
-                .as_any()
-                .downcast_ref::<StringArray>()
-                .ok_or_else(|| bad(format!("{name} is not a string column")))?;
-            v.extend(s.iter().map(|x| x.map(str::to_string)));
+            // sortie writes Utf8; files rewritten by other tools may hold the large or view forms.
+            let any = a.as_any();
+            if let Some(s) = any.downcast_ref::<StringArray>() {
+                v.extend(s.iter().map(|x| x.map(str::to_string)));
+            } else if let Some(s) = any.downcast_ref::<LargeStringArray>() {
+                v.extend(s.iter().map(|x| x.map(str::to_string)));
+            } else if let Some(s) = any.downcast_ref::<StringViewArray>() {
+                v.extend(s.iter().map(|x| x.map(str::to_string)));
+            } else {
+                return Err(bad(format!("{name} is not a string column")));
+            }
         }
         Column::Number(v) => {
             let f =
@@ -172,7 +178,7 @@ pub fn read_columns(dir: &Path, names: &[&str]) -> Result<Table, IoError> {
             };
             indices.push(i);
             table.columns.entry(n.to_string()).or_insert_with(|| match f.data_type() {
-                DataType::Utf8 | DataType::LargeUtf8 => Column::Text(Vec::new()),
+                DataType::Utf8 | DataType::LargeUtf8 | DataType::Utf8View => Column::Text(Vec::new()),
                 _ => Column::Number(Vec::new()),
             });
         }
