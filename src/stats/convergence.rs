@@ -193,16 +193,9 @@ mod tests {
     use crate::rng::stream;
     use rand_distr::{Distribution, StandardNormal};
 
-    /// P(B ≤ k), B ~ Bin(n, q), by direct summation of terms formed in log space.
+    /// P(B ≤ k), B ~ Bin(n, q), by direct summation.
     fn brute_cdf(k: usize, n: usize, q: f64) -> f64 {
-        let (lq, lp) = (q.ln(), (-q).ln_1p());
-        let mut ln_choose = 0.0;
-        let mut sum = 0.0;
-        for i in 0..=k {
-            sum += (ln_choose + i as f64 * lq + (n - i) as f64 * lp).exp();
-            ln_choose += ((n - i) as f64 / (i + 1) as f64).ln();
-        }
-        sum
+        crate::stats::special::tests::brute_binomial_cdf(k as u64, n as u64, q)
     }
 
     #[test]

@@ -291,7 +291,7 @@ pub fn normal_quantile(p: f64) -> f64 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     fn rel(a: f64, b: f64) -> f64 {
@@ -342,7 +342,7 @@ mod tests {
     /// P(X ≤ k) by direct summation of the terms C(n, i) q^i (1 − q)^(n−i), each formed in log
     /// space (ln C(n, i) accumulated, the powers computed per term). Good to about 1e-12 while
     /// ln C(n, k) stays below a few thousand.
-    fn brute_binomial_cdf(k: u64, n: u64, q: f64) -> f64 {
+    pub(crate) fn brute_binomial_cdf(k: u64, n: u64, q: f64) -> f64 {
         let (lq, lp) = (q.ln(), (-q).ln_1p());
         let mut ln_choose = 0.0;
         let mut sum = 0.0;
