@@ -86,5 +86,18 @@ fn polars_pandas_and_duckdb_read_the_results() {
         let pct = m["summary"]["percentiles"].as_array().unwrap();
         close(&pct.iter().find(|p| p["percent"] == 50.0).unwrap()["value"], &py["p50"], "p50");
         close(&pct.iter().find(|p| p["percent"] == 99.0).unwrap()["value"], &py["p99"], "p99");
+        let imp = &g["impact"];
+        close(
+            &imp["sigma_ellipses"][0]["semi_major_m"],
+            &py["semi_major_1sigma_m"],
+            "1-sigma semi-major axis",
+        );
+        close(
+            &imp["sigma_ellipses"][0]["semi_minor_m"],
+            &py["semi_minor_1sigma_m"],
+            "1-sigma semi-minor axis",
+        );
+        close(&imp["about_mean"]["cep50_m"], &py["cep50_m"], "CEP50");
+        close(&imp["about_mean"]["r90_m"], &py["r90_m"], "R90");
     }
 }

@@ -64,6 +64,26 @@ def with_polars(d):
     )
     for row in stats.iter_rows(named=True):
         out["by_wind"][row["wind_scenario"]] = {k: _num(row[k]) for k in ("mean", "std", "p50", "p99")}
+    # Impact dispersion per wind scenario with numpy: covariance of (north, east), 1-sigma
+    # ellipse semi-axes (square roots of its eigenvalues) and the empirical CEP50 about the
+    # mean point (median radial distance, linear interpolation).
+    import numpy as np
+
+    ok = runs.filter(pl.col("status") == "ok")
+    for wind in out["by_wind"]:
+        g = ok.filter(pl.col("wind_scenario") == wind)
+        n, e = g["impact_n_m"].to_numpy(), g["impact_e_m"].to_numpy()
+        cov = np.cov(np.vstack([n, e]))
+        lam = np.linalg.eigvalsh(cov)
+        r = np.hypot(n - n.mean(), e - e.mean())
+        out["by_wind"][wind].update(
+            {
+                "semi_major_1sigma_m": float(np.sqrt(lam[1])),
+                "semi_minor_1sigma_m": float(np.sqrt(lam[0])),
+                "cep50_m": float(np.percentile(r, 50)),
+                "r90_m": float(np.percentile(r, 90)),
+            }
+        )
     return out
 
 
