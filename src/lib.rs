@@ -14,9 +14,12 @@
 //! `qbar_pa`); degrees appear only at the edges, suffixed `_deg`. The frame of every vector is
 //! named in its identifier (`vel_ned_mps`: north, east, down).
 
+pub mod aero;
 pub mod atmosphere;
+pub mod earth;
 pub mod exec;
 pub mod io;
+pub mod math;
 pub mod plan;
 pub mod rng;
 pub mod sim;

@@ -23,6 +23,7 @@
 
 pub mod dist;
 pub mod resolve;
+pub mod resolve_aero;
 
 use crate::rng;
 use crate::sim::RunInputs;

@@ -9,6 +9,7 @@
 //! NED (m/s). Altitude is `launch.alt_m - pos_d_m` above mean sea level.
 
 pub mod integrator;
+pub mod ode;
 pub mod point_mass;
 
 pub use point_mass::simulate;

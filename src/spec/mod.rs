@@ -15,6 +15,7 @@
 //! dotted-path syntax shared by `--set`, grids and dispersions, and [`RunDoc`] is the
 //! per-run document those paths address.
 
+pub mod aero;
 pub mod path;
 
 use serde::{Deserialize, Serialize};

@@ -1,0 +1,1 @@
+//! Aerodynamic models (placeholder while being written).

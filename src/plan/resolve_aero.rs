@@ -1,0 +1,1 @@
+//! Aerodynamic model validation (placeholder while being written).

@@ -1,0 +1,1 @@
+//! Generic ODE steppers (placeholder while being written).

@@ -1,0 +1,1 @@
+//! Aerodynamic model specs (placeholder while being written).
