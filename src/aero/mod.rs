@@ -1,1 +1,280 @@
-//! Aerodynamic models (placeholder while being written).
+//! Aerodynamic (and aircraft propulsion) force and moment models of the 6-DOF vehicle.
+//!
+//! Three models, chosen by [`Aero`]:
+//! - [`Aero::None`]: no aerodynamic force or moment (NESC TM-2015-218675 case 02);
+//! - [`Axisymmetric`]: a body of revolution with Mach-dependent derivatives, the "classic"
+//!   model of seed 003 (Sahbon and Welcer, Aerospace 11(3) 189, 2024, eqs. 12-19, with the
+//!   sign readings of `vehicles.md` §1.6), in total-angle-of-attack form; it also represents
+//!   the NESC sphere (constant C_D only);
+//! - [`Aircraft`]: stability-and-control derivatives (seeds 001, 002; Beard and McLain, *Small
+//!   Unmanned Aircraft*, 2012, ch. 4), with Beard's stall blending, drag polar and simple
+//!   propeller; it also represents the NESC brick (rate damping only).
+//!
+//! Frames and units: body axes x forward, y right, z down; SI units, angles and deflections in
+//! rad, throttle a fraction 0..1. Forces are body-axis components; moments are about the moment
+//! reference point (the 6-DOF model transfers them to the centre of mass).
+//!
+//! Air data ([`incidence`]): airspeed V = |v_air|, angle of attack alpha = atan2(w, u), standard
+//! sideslip beta = asin(v / V), total angle of attack alpha_t = atan2(sqrt(v^2 + w^2), u) (the
+//! angle between body x and the air-relative velocity), Mach V / a, dynamic pressure
+//! qbar = rho V^2 / 2. At V = 0 every angle is 0.
+//!
+//! Coefficients are per rad. Rate derivatives are per unit of the non-dimensional rates
+//! p l / (2 V_r), with l the reference length of that axis and V_r = max(V, min_airspeed_mps)
+//! (NESC clamps V at 0.5 ft/s for these only; the dynamic pressure always uses the true V).
+//! The angular rates are those of the body relative to the air.
+//!
+//! Controls: [`Controls`] holds four values, whose meaning depends on the model (canards
+//! delta_1..delta_4 for [`Axisymmetric`]; elevator, aileron, rudder and throttle for
+//! [`Aircraft`]). They come from a [`ControlSchedule`] in time, or from trim.
+//!
+//! No allocation, I/O or global state here; every evaluation is a pure function of its inputs.
+
+mod aircraft;
+mod axisymmetric;
+
+pub use aircraft::{Aircraft, Drag, DragShape, Lateral, Lift, Pitch, Propulsion, Stall};
+pub use axisymmetric::{AxiCoefficients, Axisymmetric, MachTable};
+
+use crate::math::{Vec3, norm};
+use crate::table::Table1;
+
+/// Air data at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AirData {
+    /// Vehicle velocity relative to the air mass, body axes (u, v, w).
+    pub vel_air_body_mps: Vec3,
+    /// Body angular rate relative to the air (inertial rates minus angular gust rates), body
+    /// axes (p, q, r).
+    pub rate_air_body_radps: Vec3,
+    /// Air density.
+    pub rho_kgpm3: f64,
+    /// Speed of sound.
+    pub speed_of_sound_mps: f64,
+}
+
+/// Derived incidence and air data (computed once per evaluation, also written to outputs).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Incidence {
+    /// |v_air|.
+    pub airspeed_mps: f64,
+    /// Angle of attack atan2(w, u), in (-pi, pi].
+    pub alpha_rad: f64,
+    /// Sideslip asin(v / V), in [-pi/2, pi/2].
+    pub beta_rad: f64,
+    /// Total angle of attack between body x and v_air, atan2(sqrt(v^2 + w^2), u), in [0, pi].
+    pub total_alpha_rad: f64,
+    /// V / a.
+    pub mach: f64,
+    /// rho V^2 / 2.
+    pub qbar_pa: f64,
+}
+
+/// Incidence angles, Mach number and dynamic pressure of `air`; all angles are 0 at zero
+/// airspeed.
+#[must_use]
+pub fn incidence(air: &AirData) -> Incidence {
+    let [u, v, w] = air.vel_air_body_mps;
+    let airspeed_mps = norm(air.vel_air_body_mps);
+    if airspeed_mps == 0.0 {
+        return Incidence::default();
+    }
+    Incidence {
+        airspeed_mps,
+        alpha_rad: w.atan2(u),
+        beta_rad: (v / airspeed_mps).clamp(-1.0, 1.0).asin(),
+        total_alpha_rad: (v * v + w * w).sqrt().atan2(u),
+        mach: airspeed_mps / air.speed_of_sound_mps,
+        qbar_pa: 0.5 * air.rho_kgpm3 * airspeed_mps * airspeed_mps,
+    }
+}
+
+/// Forces and moments of the aerodynamics (and, for aircraft, the propulsion) in body axes.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Loads {
+    /// Total force, body axes.
+    pub force_body_n: Vec3,
+    /// Total moment about the moment reference point, body axes.
+    pub moment_body_nm: Vec3,
+    /// Propulsive force along body x (included in `force_body_n`); 0 without propulsion.
+    pub thrust_n: f64,
+}
+
+/// Control positions: axisymmetric: canard deflections delta_1..delta_4 (rad); aircraft:
+/// elevator, aileron, rudder (rad), throttle (0..1). Used as given (no limits applied).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Controls(pub [f64; 4]);
+
+impl Controls {
+    /// Index of the elevator deflection (aircraft).
+    pub const ELEVATOR: usize = 0;
+    /// Index of the aileron deflection (aircraft).
+    pub const AILERON: usize = 1;
+    /// Index of the rudder deflection (aircraft).
+    pub const RUDDER: usize = 2;
+    /// Index of the throttle (aircraft).
+    pub const THROTTLE: usize = 3;
+
+    /// Aircraft controls from elevator, aileron and rudder (rad) and throttle (0..1).
+    #[must_use]
+    pub fn aircraft(elevator_rad: f64, aileron_rad: f64, rudder_rad: f64, throttle: f64) -> Self {
+        Self([elevator_rad, aileron_rad, rudder_rad, throttle])
+    }
+
+    /// Canard deflections from the roll, pitch and yaw commands (rad), by the mixer of
+    /// `vehicles.md` §1.6 note 9: delta_1 = roll - pitch, delta_2 = roll - yaw,
+    /// delta_3 = roll + pitch, delta_4 = roll + yaw. With C_m_delta > 0 (canards ahead of the
+    /// reference point) a positive pitch command gives a nose-up moment and a positive yaw
+    /// command a nose-right moment.
+    #[must_use]
+    pub fn canards_from_commands(roll_rad: f64, pitch_rad: f64, yaw_rad: f64) -> Self {
+        Self([roll_rad - pitch_rad, roll_rad - yaw_rad, roll_rad + pitch_rad, roll_rad + yaw_rad])
+    }
+}
+
+/// One control channel in time.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ControlChannel {
+    /// The same value at all times.
+    Fixed(f64),
+    /// Linear in time, held at the end values outside the table.
+    Schedule(Table1),
+}
+
+impl ControlChannel {
+    /// Value at `t_s`.
+    #[must_use]
+    pub fn at(&self, t_s: f64) -> f64 {
+        match self {
+            Self::Fixed(v) => *v,
+            Self::Schedule(t) => t.eval(t_s),
+        }
+    }
+}
+
+/// The four control channels of a vehicle, in the order of [`Controls`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControlSchedule(pub [ControlChannel; 4]);
+
+impl Default for ControlSchedule {
+    fn default() -> Self {
+        Self(std::array::from_fn(|_| ControlChannel::Fixed(0.0)))
+    }
+}
+
+impl ControlSchedule {
+    /// Controls at time `t_s` from the start of the run.
+    #[must_use]
+    pub fn at(&self, t_s: f64) -> Controls {
+        Controls(std::array::from_fn(|i| self.0[i].at(t_s)))
+    }
+}
+
+/// The aerodynamic model of a vehicle.
+#[derive(Debug, Clone, PartialEq)]
+#[allow(clippy::large_enum_variant, reason = "built once per run and borrowed, never moved in the hot loop")]
+pub enum Aero {
+    /// No aerodynamic force or moment.
+    None,
+    /// Body of revolution (seed 003 classic model).
+    Axisymmetric(Axisymmetric),
+    /// Stability-and-control-derivative aircraft (Beard and McLain ch. 4).
+    Aircraft(Aircraft),
+}
+
+impl Aero {
+    /// Forces and moments. `inc` must be `incidence(air)`; `controls` from
+    /// `self.controls_at(t_s)` (or overridden by trim).
+    #[must_use]
+    pub fn loads(&self, air: &AirData, inc: &Incidence, controls: &Controls) -> Loads {
+        match self {
+            Self::None => Loads::default(),
+            Self::Axisymmetric(m) => m.loads(air, inc, controls),
+            Self::Aircraft(m) => m.loads(air, inc, controls),
+        }
+    }
+
+    /// Scheduled controls at time `t_s` (all zero for [`Aero::None`]).
+    #[must_use]
+    pub fn controls_at(&self, t_s: f64) -> Controls {
+        match self {
+            Self::None => Controls::default(),
+            Self::Axisymmetric(m) => m.controls.at(t_s),
+            Self::Aircraft(m) => m.controls.at(t_s),
+        }
+    }
+
+    /// Reference area of the coefficients (0 for [`Aero::None`]).
+    #[must_use]
+    pub fn ref_area_m2(&self) -> f64 {
+        match self {
+            Self::None => 0.0,
+            Self::Axisymmetric(m) => m.ref_area_m2,
+            Self::Aircraft(m) => m.ref_area_m2,
+        }
+    }
+}
+
+/// l / (2 V_r) with V_r = max(V, min_airspeed): the factor of the non-dimensional rates; 0 when
+/// V_r is 0 (then the dynamic pressure is 0 too).
+#[inline]
+fn rate_factor(length_m: f64, airspeed_mps: f64, min_airspeed_mps: f64) -> f64 {
+    let v = airspeed_mps.max(min_airspeed_mps);
+    if v > 0.0 { 0.5 * length_m / v } else { 0.0 }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn air(vel: Vec3) -> AirData {
+        AirData {
+            vel_air_body_mps: vel,
+            rate_air_body_radps: [0.0; 3],
+            rho_kgpm3: 1.2,
+            speed_of_sound_mps: 340.0,
+        }
+    }
+
+    #[test]
+    fn incidence_angles() {
+        let a = 0.2_f64;
+        let b = -0.1_f64;
+        // Standard wind-to-body velocity: V (cos a cos b, sin b, sin a cos b).
+        let v = 100.0;
+        let i = incidence(&air([v * a.cos() * b.cos(), v * b.sin(), v * a.sin() * b.cos()]));
+        assert!((i.airspeed_mps - v).abs() < 1e-12);
+        assert!((i.alpha_rad - a).abs() < 1e-15 && (i.beta_rad - b).abs() < 1e-15);
+        assert!((i.total_alpha_rad - (a.cos() * b.cos()).acos()).abs() < 1e-12);
+        assert!((i.mach - v / 340.0).abs() < 1e-15 && (i.qbar_pa - 0.6 * v * v).abs() < 1e-9);
+        assert_eq!(incidence(&air([0.0; 3])), Incidence::default());
+        let back = incidence(&air([-10.0, 0.0, 0.0]));
+        assert!((back.total_alpha_rad - std::f64::consts::PI).abs() < 1e-15);
+    }
+
+    #[test]
+    fn none_has_no_loads_and_schedules_interpolate() {
+        let a = air([10.0, 1.0, 2.0]);
+        let l = Aero::None.loads(&a, &incidence(&a), &Controls([0.1; 4]));
+        assert_eq!(l, Loads::default());
+        assert_eq!(Aero::None.ref_area_m2(), 0.0);
+        let t = Table1::new(vec![0.0, 2.0], vec![0.0, 1.0]).unwrap();
+        let s = ControlSchedule([
+            ControlChannel::Fixed(0.5),
+            ControlChannel::Schedule(t),
+            ControlChannel::Fixed(0.0),
+            ControlChannel::Fixed(1.0),
+        ]);
+        assert_eq!(s.at(1.0), Controls([0.5, 0.5, 0.0, 1.0]));
+        assert_eq!(s.at(-1.0).0[1], 0.0);
+        assert_eq!(s.at(9.0).0[1], 1.0);
+    }
+
+    #[test]
+    fn canard_mixer() {
+        let c = Controls::canards_from_commands(0.0, 0.1, 0.0).0;
+        assert!(c[2] - c[0] > 0.0 && c[1] == 0.0 && c[3] == 0.0);
+        let c = Controls::canards_from_commands(0.05, 0.0, 0.0).0;
+        assert_eq!(c, [0.05; 4]);
+    }
+}
