@@ -6,6 +6,7 @@ mod util;
 
 mod cli;
 mod interop;
+mod nesc;
 mod resume;
 mod verification;
 mod wind;

@@ -204,6 +204,22 @@ impl Aero {
         }
     }
 
+    /// Whether this is the aircraft model (elevator and throttle: trimmable).
+    #[must_use]
+    pub fn is_aircraft(&self) -> bool {
+        matches!(self, Self::Aircraft(_))
+    }
+
+    /// Replaces the control schedule by the fixed positions `controls` (a trim solution).
+    pub fn fix_controls(&mut self, controls: Controls) {
+        let fixed = ControlSchedule(controls.0.map(ControlChannel::Fixed));
+        match self {
+            Self::None => {}
+            Self::Axisymmetric(m) => m.controls = fixed,
+            Self::Aircraft(m) => m.controls = fixed,
+        }
+    }
+
     /// Reference area of the coefficients (0 for [`Aero::None`]).
     #[must_use]
     pub fn ref_area_m2(&self) -> f64 {

@@ -104,7 +104,7 @@ pub fn runs_schema(plan: &Plan) -> SchemaRef {
 #[must_use]
 pub fn trajectory_schema() -> SchemaRef {
     let mut f = vec![field("run_index", DataType::UInt64, false)];
-    f.extend(TRAJECTORY_COLUMNS.iter().map(|c| field(c, DataType::Float64, false)));
+    f.extend(TRAJECTORY_COLUMNS.iter().map(|c| field(c, DataType::Float64, true)));
     Arc::new(Schema::new(f))
 }
 
@@ -194,7 +194,7 @@ pub fn trajectory_batch(records: &[RunRecord]) -> Result<RecordBatch, arrow_sche
             for p in &out.trajectory {
                 run_index.append_value(r.key.run_index);
                 for (b, v) in cols.iter_mut().zip(p.values()) {
-                    b.append_value(v);
+                    b.append_option(v);
                 }
             }
         }

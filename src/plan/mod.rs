@@ -28,7 +28,7 @@ pub mod resolve_aero;
 use crate::rng;
 use crate::sim::RunInputs;
 use crate::spec::path::Path;
-use crate::spec::{CampaignSpec, GridAxisSpec, ModelKind, RunDoc};
+use crate::spec::{CampaignSpec, GridAxisSpec, RunDoc};
 use dist::Dist;
 pub use resolve::{Invalid, resolve};
 use serde_json::Value;
@@ -181,9 +181,6 @@ impl Plan {
         if spec.runs == 0 {
             return err("runs", "must be >= 1");
         }
-        if spec.model == ModelKind::SixDof {
-            return err("model", "six_dof is reserved by schema v1 but not implemented yet; use point_mass");
-        }
         let Some(vehicle) = spec.vehicle.clone() else {
             return err("vehicle", "give the vehicle inline (vehicle) or as a file (vehicle_file)");
         };
@@ -218,6 +215,8 @@ impl Plan {
                 return err(format!("winds[{i}].name"), format!("duplicate wind scenario name `{}`", w.name));
             }
             let doc = RunDoc {
+                model: spec.model,
+                earth: spec.earth.clone(),
                 vehicle: vehicle.clone(),
                 launch: spec.launch.clone(),
                 atmosphere: spec.atmosphere.clone(),
@@ -241,7 +240,7 @@ impl Plan {
                 return err(
                     at,
                     format!(
-                        "`{text}` names no number of the run document (vehicle.*, launch.*, wind.*, atmosphere.*, \
+                        "`{text}` names no number of the run document (vehicle.*, launch.*, wind.*, atmosphere.*, earth.*, \
                          gravity.*, integrator.*, termination.*); an optional value must be given a nominal value first"
                     ),
                 );

@@ -7,11 +7,18 @@
 //! that run a failed row rather than aborting the campaign.
 
 use crate::atmosphere::{Atmosphere, Tabulated, Us1976};
-use crate::sim::{Gravity, Launch, Motor, RunInputs, Termination, Vehicle, wgs84_normal_gravity_mps2};
+use crate::earth::{Earth, EarthModel, FlatGravity};
+use crate::math::{Mat3, Vec3};
+use crate::sim::ode::Method;
+use crate::sim::{
+    Drag, Launch, MassProperties, ModelKind, Motor, RunInputs, Termination, Vehicle,
+    wgs84_normal_gravity_mps2,
+};
 use crate::spec::AtmosphereModel;
 use crate::spec::{
     DownburstSpec, GustAxisSpec, GustShapeSpec, GustSpec, SeveritySpec, TurbulenceModelSpec, TurbulenceSpec,
 };
+use crate::spec::{EarthModelSpec, IntegratorMethod, MassPropertiesSpec, RatesFrame};
 use crate::spec::{GravityModel, HeightRef, RunDoc, WindKind, WindSpec};
 use crate::table::Table1;
 use crate::wind::discrete::{Downburst, GustAxis, GustShape, OneCosineGust};
@@ -65,17 +72,13 @@ fn table(path: &str, x: &[f64], y: &[f64], xname: &str) -> Result<Table1, Invali
 /// Resolves a run document into simulation inputs (with seed and run index 0: the planner
 /// sets the run's own).
 pub fn resolve(doc: &RunDoc, trajectory_every_s: Option<f64>) -> Result<RunInputs, Invalid> {
-    let vehicle = resolve_vehicle(doc)?;
-    let launch = resolve_launch(doc)?;
-    let g = &doc.gravity;
-    let g0 = match g.g0_mps2 {
-        Some(v) => positive("gravity.g0_mps2", v)?,
-        None => wgs84_normal_gravity_mps2(launch.lat_rad),
+    let model = match doc.model {
+        crate::spec::ModelKind::PointMass => ModelKind::PointMass,
+        crate::spec::ModelKind::SixDof => ModelKind::RigidBody,
     };
-    let gravity = match g.model {
-        GravityModel::Constant => Gravity::Constant { g_mps2: g0 },
-        GravityModel::InverseSquare => Gravity::InverseSquare { g0_mps2: g0 },
-    };
+    let vehicle = resolve_vehicle(doc, model)?;
+    let launch = resolve_launch(doc, model)?;
+    let earth = Earth::new(resolve_earth(doc, launch.lat_rad)?, launch.lat_rad, launch.lon_rad, launch.alt_m);
     let dt = check(
         "atmosphere.temperature_offset_k",
         doc.atmosphere.temperature_offset_k,
@@ -97,6 +100,21 @@ pub fn resolve(doc: &RunDoc, trajectory_every_s: Option<f64>) -> Result<RunInput
     if dt_s > max_time_s {
         return bad("integrator.dt_s", format!("must not exceed max_time_s ({dt_s} > {max_time_s})"));
     }
+    let method = match i.method {
+        IntegratorMethod::Rk4 => {
+            for (k, v) in [("rtol", i.rtol), ("atol", i.atol)] {
+                if v.is_some() {
+                    return bad(&format!("integrator.{k}"), "applies to method dopri5 only");
+                }
+            }
+            Method::Rk4 { dt_s }
+        }
+        IntegratorMethod::Dopri5 => {
+            let rtol = check("integrator.rtol", i.rtol.unwrap_or(1e-9), i.rtol.unwrap_or(1e-9) > 0.0, "> 0")?;
+            let atol = check("integrator.atol", i.atol.unwrap_or(1e-9), i.atol.unwrap_or(1e-9) > 0.0, "> 0")?;
+            Method::Dopri5 { rtol, atol, h_max_s: dt_s, h_init_s: 0.0 }
+        }
+    };
     let t = &doc.termination;
     let ground_alt_m = match t.ground_alt_m {
         Some(v) => {
@@ -106,11 +124,13 @@ pub fn resolve(doc: &RunDoc, trajectory_every_s: Option<f64>) -> Result<RunInput
     };
     let time_s = t.time_s.map(|v| positive("termination.time_s", v)).transpose()?;
     Ok(RunInputs {
+        model,
         vehicle,
         launch,
+        earth,
         atmosphere,
-        gravity,
         wind,
+        method,
         dt_s,
         max_time_s,
         termination: Termination { ground_alt_m, at_apogee: t.at_apogee, time_s },
@@ -118,6 +138,68 @@ pub fn resolve(doc: &RunDoc, trajectory_every_s: Option<f64>) -> Result<RunInput
         seed: 0,
         run_index: 0,
     })
+}
+
+fn resolve_earth(doc: &RunDoc, lat_rad: f64) -> Result<EarthModel, Invalid> {
+    let e = &doc.earth;
+    let wgs = EarthModel::wgs84();
+    let EarthModel::Ellipsoid { a_m: _, f: _, gm_m3ps2: gm0, j2: j20, omega_radps: w0 } = wgs else {
+        unreachable!("wgs84() is an ellipsoid")
+    };
+    let gm = e.gm_m3ps2.map(|v| positive("earth.gm_m3ps2", v)).transpose()?.unwrap_or(gm0);
+    let omega =
+        e.omega_radps.map(|v| check("earth.omega_radps", v, v.abs() < 1e-2, "|omega| < 0.01")).transpose()?;
+    let unused = |k: &str, given: bool| {
+        if given { bad(&format!("earth.{k}"), "does not apply to this Earth model") } else { Ok(()) }
+    };
+    match e.model {
+        EarthModelSpec::Flat => {
+            unused("radius_m", e.radius_m.is_some())?;
+            unused("gm_m3ps2", e.gm_m3ps2.is_some())?;
+            unused("omega_radps", e.omega_radps.is_some())?;
+            unused("j2", e.j2.is_some())?;
+            let g = &doc.gravity;
+            let g0 = match g.g0_mps2 {
+                Some(v) => positive("gravity.g0_mps2", v)?,
+                None => wgs84_normal_gravity_mps2(lat_rad),
+            };
+            let gravity = match g.model {
+                GravityModel::Constant => FlatGravity::Constant { g_mps2: g0 },
+                GravityModel::InverseSquare => FlatGravity::InverseSquare { g0_mps2: g0 },
+            };
+            Ok(EarthModel::Flat { gravity })
+        }
+        EarthModelSpec::Sphere | EarthModelSpec::Wgs84 => {
+            if doc.gravity != crate::spec::GravitySpec::default() {
+                return bad(
+                    "gravity",
+                    "applies to the flat Earth; a round Earth's gravitation follows from its model",
+                );
+            }
+            if e.model == EarthModelSpec::Sphere {
+                unused("j2", e.j2.is_some())?;
+                let radius_m = e.radius_m.map(|v| positive("earth.radius_m", v)).transpose()?;
+                Ok(EarthModel::Sphere {
+                    radius_m: radius_m.unwrap_or(crate::earth::EARTH_MEAN_RADIUS_M),
+                    gm_m3ps2: gm,
+                    omega_radps: omega.unwrap_or(w0),
+                })
+            } else {
+                unused("radius_m", e.radius_m.is_some())?;
+                let j2 = e.j2.map(|v| check("earth.j2", v, v.abs() < 0.1, "|j2| < 0.1")).transpose()?;
+                match wgs {
+                    EarthModel::Ellipsoid { a_m, f, .. } => Ok(EarthModel::Ellipsoid {
+                        a_m,
+                        f,
+                        gm_m3ps2: gm,
+                        j2: j2.unwrap_or(j20),
+                        omega_radps: omega.unwrap_or(w0),
+                    }),
+                    _ => unreachable!("wgs84() is an ellipsoid"),
+                }
+            }
+        }
+    }
 }
 
 fn resolve_atmosphere(doc: &RunDoc, offset_k: f64) -> Result<Atmosphere, Invalid> {
@@ -155,20 +237,111 @@ fn resolve_atmosphere(doc: &RunDoc, offset_k: f64) -> Result<Atmosphere, Invalid
     }
 }
 
-fn resolve_vehicle(doc: &RunDoc) -> Result<Vehicle, Invalid> {
+fn vec3(path: &str, v: [f64; 3]) -> Result<Vec3, Invalid> {
+    for (i, c) in v.iter().enumerate() {
+        check(&format!("{path}[{i}]"), *c, true, "")?;
+    }
+    Ok(v)
+}
+
+/// The inertia tensor of `[ixx, iyy, izz, ixy, ixz, iyz]` (positive products), checked to be
+/// positive definite and to satisfy the triangle inequalities of a physical body.
+fn inertia(path: &str, v: [f64; 6]) -> Result<Mat3, Invalid> {
+    for (i, c) in v.iter().enumerate() {
+        check(&format!("{path}[{i}]"), *c, true, "")?;
+    }
+    let [ixx, iyy, izz, ixy, ixz, iyz] = v;
+    let m = [[ixx, -ixy, -ixz], [-ixy, iyy, -iyz], [-ixz, -iyz, izz]];
+    let minor2 = ixx * iyy - ixy * ixy;
+    let det = ixx * (iyy * izz - iyz * iyz) - ixy * (ixy * izz + iyz * ixz) - ixz * (ixy * iyz + iyy * ixz);
+    if !(ixx > 0.0 && minor2 > 0.0 && det > 0.0) {
+        return bad(path, "the inertia tensor must be positive definite");
+    }
+    let tol = 1e-9 * (ixx + iyy + izz);
+    if ixx > iyy + izz + tol || iyy > ixx + izz + tol || izz > ixx + iyy + tol {
+        return bad(
+            path,
+            "each principal moment must not exceed the sum of the other two (triangle inequality)",
+        );
+    }
+    Ok(m)
+}
+
+fn resolve_mass_properties(m: &MassPropertiesSpec) -> Result<MassProperties, Invalid> {
+    let p = "vehicle.mass_properties";
+    let cg_full_m = vec3(&format!("{p}.cg_full_m"), m.cg_full_m)?;
+    let inertia_full_kgm2 = inertia(&format!("{p}.inertia_full_kgm2"), m.inertia_full_kgm2)?;
+    Ok(MassProperties {
+        cg_full_m,
+        cg_empty_m: m
+            .cg_empty_m
+            .map(|v| vec3(&format!("{p}.cg_empty_m"), v))
+            .transpose()?
+            .unwrap_or(cg_full_m),
+        inertia_full_kgm2,
+        inertia_empty_kgm2: m
+            .inertia_empty_kgm2
+            .map(|v| inertia(&format!("{p}.inertia_empty_kgm2"), v))
+            .transpose()?
+            .unwrap_or(inertia_full_kgm2),
+        moment_reference_m: m
+            .moment_reference_m
+            .map(|v| vec3(&format!("{p}.moment_reference_m"), v))
+            .transpose()?
+            .unwrap_or(cg_full_m),
+    })
+}
+
+fn resolve_vehicle(doc: &RunDoc, model: ModelKind) -> Result<Vehicle, Invalid> {
     let v = &doc.vehicle;
-    let ref_area_m2 = match (v.reference_diameter_m, v.reference_area_m2) {
-        (Some(d), None) => std::f64::consts::PI * positive("vehicle.reference_diameter_m", d)?.powi(2) / 4.0,
-        (None, Some(a)) => positive("vehicle.reference_area_m2", a)?,
-        _ => return bad("vehicle", "give exactly one of reference_diameter_m and reference_area_m2"),
+    let drag = match &v.drag {
+        None if model == ModelKind::PointMass => {
+            return bad("vehicle.drag", "the point-mass model needs a drag table");
+        }
+        None => {
+            if v.reference_diameter_m.is_some() || v.reference_area_m2.is_some() {
+                return bad(
+                    "vehicle",
+                    "reference_diameter_m and reference_area_m2 belong to `drag` (6-DOF: give them in aero)",
+                );
+            }
+            None
+        }
+        Some(d) => {
+            let ref_area_m2 = match (v.reference_diameter_m, v.reference_area_m2) {
+                (Some(dia), None) => {
+                    std::f64::consts::PI * positive("vehicle.reference_diameter_m", dia)?.powi(2) / 4.0
+                }
+                (None, Some(a)) => positive("vehicle.reference_area_m2", a)?,
+                _ => return bad("vehicle", "give exactly one of reference_diameter_m and reference_area_m2"),
+            };
+            let cd = table("vehicle.drag", &d.mach, &d.cd, "mach")?;
+            if let Some(i) = cd.y().iter().position(|c| *c < 0.0) {
+                return bad(&format!("vehicle.drag.cd[{i}]"), "drag coefficients must be >= 0");
+            }
+            if let Some(m) = cd.x().first().filter(|m| **m < 0.0) {
+                return bad("vehicle.drag.mach[0]", format!("Mach numbers must be >= 0 (got {m})"));
+            }
+            Some(Drag { ref_area_m2, cd, cd_scale: non_negative("vehicle.cd_scale", v.cd_scale)? })
+        }
     };
-    let cd = table("vehicle.drag", &v.drag.mach, &v.drag.cd, "mach")?;
-    if let Some(i) = cd.y().iter().position(|c| *c < 0.0) {
-        return bad(&format!("vehicle.drag.cd[{i}]"), "drag coefficients must be >= 0");
-    }
-    if let Some(m) = cd.x().first().filter(|m| **m < 0.0) {
-        return bad("vehicle.drag.mach[0]", format!("Mach numbers must be >= 0 (got {m})"));
-    }
+    let mass_properties = match (&v.mass_properties, model) {
+        (Some(m), _) => Some(resolve_mass_properties(m)?),
+        (None, ModelKind::RigidBody) => {
+            return bad("vehicle.mass_properties", "the six_dof model needs the CG and inertia");
+        }
+        (None, ModelKind::PointMass) => None,
+    };
+    let aero = match (&v.aero, model) {
+        (Some(a), _) => crate::plan::resolve_aero::resolve_aero(a, "vehicle.aero")?,
+        (None, ModelKind::RigidBody) => {
+            return bad(
+                "vehicle.aero",
+                "the six_dof model needs an aerodynamic model (model: none for none)",
+            );
+        }
+        (None, ModelKind::PointMass) => crate::aero::Aero::None,
+    };
     let motor = match &v.motor {
         None => None,
         Some(m) => {
@@ -186,25 +359,47 @@ fn resolve_vehicle(doc: &RunDoc) -> Result<Vehicle, Invalid> {
             if table_impulse_ns <= 0.0 {
                 return bad("vehicle.motor.thrust_n", "the total impulse must be > 0");
             }
+            let ep = check(
+                "vehicle.motor.misalignment_pitch_deg",
+                m.misalignment_pitch_deg,
+                m.misalignment_pitch_deg.abs() < 45.0,
+                "in (-45, 45)",
+            )?
+            .to_radians();
+            let ey = check(
+                "vehicle.motor.misalignment_yaw_deg",
+                m.misalignment_yaw_deg,
+                m.misalignment_yaw_deg.abs() < 45.0,
+                "in (-45, 45)",
+            )?
+            .to_radians();
+            let default_pos = mass_properties.as_ref().map_or([0.0; 3], |p| p.cg_full_m);
             Some(Motor {
                 thrust_n,
                 impulse_scale: positive("vehicle.motor.impulse_scale", m.impulse_scale)?,
                 burn_time_scale: positive("vehicle.motor.burn_time_scale", m.burn_time_scale)?,
                 table_impulse_ns,
+                // Pitch rotates x toward -z (nose-up side), then yaw toward +y.
+                dir_body: [ep.cos() * ey.cos(), ep.cos() * ey.sin(), -ep.sin()],
+                position_body_m: m
+                    .position_m
+                    .map(|p| vec3("vehicle.motor.position_m", p))
+                    .transpose()?
+                    .unwrap_or(default_pos),
             })
         }
     };
     Ok(Vehicle {
-        ref_area_m2,
         dry_mass_kg: positive("vehicle.dry_mass_kg", v.dry_mass_kg)?,
         propellant_mass_kg: non_negative("vehicle.propellant_mass_kg", v.propellant_mass_kg)?,
-        cd,
-        cd_scale: non_negative("vehicle.cd_scale", v.cd_scale)?,
         motor,
+        drag,
+        mass_properties,
+        aero,
     })
 }
 
-fn resolve_launch(doc: &RunDoc) -> Result<Launch, Invalid> {
+fn resolve_launch(doc: &RunDoc, model: ModelKind) -> Result<Launch, Invalid> {
     let l = &doc.launch;
     let lat = check("launch.lat_deg", l.lat_deg, l.lat_deg.abs() <= 90.0, "in [-90, 90]")?;
     let lon = check("launch.lon_deg", l.lon_deg, l.lon_deg.abs() <= 360.0, "in [-360, 360]")?;
@@ -239,6 +434,32 @@ fn resolve_launch(doc: &RunDoc) -> Result<Launch, Invalid> {
         }
         _ => return bad("launch", "give either speed_mps, elevation_deg and azimuth_deg, or vel_ned_mps"),
     };
+    let six = [l.yaw_deg, l.pitch_deg, l.roll_deg].iter().any(Option::is_some)
+        || l.body_rates_dps.is_some()
+        || l.body_rates_frame != RatesFrame::Earth;
+    if model == ModelKind::PointMass && six {
+        return bad(
+            "launch",
+            "yaw_deg, pitch_deg, roll_deg and body_rates_* apply to the six_dof model only",
+        );
+    }
+    let elevation = (-dir_ned[2]).clamp(-1.0, 1.0).asin();
+    let angle = |k: &str, v: Option<f64>, default: f64| -> Result<f64, Invalid> {
+        match v {
+            Some(d) => Ok(check(&format!("launch.{k}"), d, d.abs() <= 360.0, "in [-360, 360]")?.to_radians()),
+            None => Ok(default),
+        }
+    };
+    let attitude_rad = [
+        angle("yaw_deg", l.yaw_deg, azimuth_rad)?,
+        angle("pitch_deg", l.pitch_deg, elevation)?,
+        angle("roll_deg", l.roll_deg, 0.0)?,
+    ];
+    let body_rates_radps =
+        l.body_rates_dps.map(|r| vec3("launch.body_rates_dps", r)).transpose()?.unwrap_or([0.0; 3]);
+    if rail_length_m > 0.0 && (body_rates_radps != [0.0; 3] || l.body_rates_frame != RatesFrame::Earth) {
+        return bad("launch.body_rates_dps", "a vehicle on a rail starts at rest relative to the Earth");
+    }
     Ok(Launch {
         lat_rad: lat.to_radians(),
         lon_rad: lon.to_radians(),
@@ -247,6 +468,9 @@ fn resolve_launch(doc: &RunDoc) -> Result<Launch, Invalid> {
         dir_ned,
         azimuth_rad,
         rail_length_m,
+        attitude_rad,
+        body_rates_radps: body_rates_radps.map(f64::to_radians),
+        body_rates_inertial: l.body_rates_frame == RatesFrame::Inertial,
     })
 }
 

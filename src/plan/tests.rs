@@ -76,7 +76,7 @@ fn invalid_values_name_the_spec_path() {
         (edit("kind: none", "kind: none, speed_mps: 3"), "winds[0].speed_mps"),
         (edit("runs: 3", "runs: 0"), "runs"),
         (edit("dt_s: 0.01", "dt_s: 0"), "integrator.dt_s"),
-        (edit("model: point_mass", "model: six_dof"), "model"),
+        (edit("model: point_mass", "model: six_dof"), "vehicle.mass_properties"),
     ];
     for (src, path) in cases {
         let e = plan_of(&src).expect_err(path);

@@ -2,35 +2,47 @@
 //!
 //! Everything here is pure: a run is a function of its [`RunInputs`] (already sampled and
 //! validated by [`crate::plan`]). A run that cannot complete (non-finite state, time budget
-//! exhausted) returns a [`SimFailure`], which the executor records as a failed row.
+//! exhausted, step size underflow) returns a [`SimFailure`], which the executor records as a
+//! failed row.
 //!
-//! Frames: flat, non-rotating Earth (the seeds' default frame, NASA RP-1207 §2); position is
-//! NED relative to the launch point (north, east, down, m), velocity is over the ground in
-//! NED (m/s). Altitude is `launch.alt_m - pos_d_m` above mean sea level.
+//! Two models share one flight driver ([`flight`]): the 3-DOF point mass ([`point_mass`]) and
+//! the 6-DOF rigid body ([`rigid_body`]). Both integrate position and velocity in the inertial
+//! frame of the run's [`Earth`]: for the flat Earth that is the NED frame at the launch point
+//! (NASA RP-1207 §2), for the round Earths the ECI frame that coincides with ECEF at t = 0.
+//! Outputs are geodetic latitude, longitude and altitude, NED position relative to the launch
+//! point (in the launch point's NED axes) and velocity relative to the Earth in local NED.
 
-pub mod integrator;
+pub mod flight;
 pub mod ode;
 pub mod point_mass;
+pub mod rigid_body;
+pub mod trim;
 
-pub use point_mass::simulate;
+pub use flight::simulate;
 
+use crate::aero::Aero;
 use crate::atmosphere::Atmosphere;
+use crate::earth::Earth;
+use crate::math::{Mat3, Vec3};
 use crate::table::Table1;
 use crate::wind::WindField;
 
-/// WGS-84 semi-major axis, m.
-pub const WGS84_A_M: f64 = 6_378_137.0;
-/// WGS-84 first eccentricity squared.
-pub const WGS84_E2: f64 = 6.694_379_990_14e-3;
-/// Mean Earth radius (IUGG R1), m, for inverse-square gravity.
-pub const EARTH_MEAN_RADIUS_M: f64 = 6_371_008.8;
-
 /// WGS-84 normal gravity on the ellipsoid at geodetic latitude `lat_rad` (Somigliana formula,
-/// NIMA TR8350.2 eq. 4-1), m/s².
+/// NIMA TR8350.2 eq. 4-1), m/s². The default flat-Earth gravity at the launch site.
 #[must_use]
 pub fn wgs84_normal_gravity_mps2(lat_rad: f64) -> f64 {
+    const E2: f64 = 6.694_379_990_14e-3;
     let s2 = lat_rad.sin().powi(2);
-    9.780_325_335_9 * (1.0 + 1.931_852_652_41e-3 * s2) / (1.0 - WGS84_E2 * s2).sqrt()
+    9.780_325_335_9 * (1.0 + 1.931_852_652_41e-3 * s2) / (1.0 - E2 * s2).sqrt()
+}
+
+/// The dynamics model of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModelKind {
+    /// 3-DOF translational point mass.
+    PointMass,
+    /// 6-DOF rigid body.
+    RigidBody,
 }
 
 /// A rocket motor: thrust-time table with impulse and burn-time scale factors.
@@ -44,6 +56,10 @@ pub struct Motor {
     pub burn_time_scale: f64,
     /// Nominal total impulse of the table, N s.
     pub table_impulse_ns: f64,
+    /// Unit thrust direction in body axes (6-DOF; +x without misalignment).
+    pub dir_body: Vec3,
+    /// Point of application of the thrust in body axes, m (6-DOF).
+    pub position_body_m: Vec3,
 }
 
 impl Motor {
@@ -62,6 +78,12 @@ impl Motor {
         self.impulse_scale / self.burn_time_scale * self.thrust_n.eval(t_s / self.burn_time_scale)
     }
 
+    /// Time derivative of [`Motor::impulse_fraction`] at `t_s`, 1/s.
+    #[must_use]
+    pub fn impulse_fraction_rate(&self, t_s: f64) -> f64 {
+        self.thrust_at(t_s) / (self.impulse_scale * self.table_impulse_ns)
+    }
+
     /// Fraction of the total impulse delivered by time `t_s`, in [0, 1].
     #[must_use]
     pub fn impulse_fraction(&self, t_s: f64) -> f64 {
@@ -69,31 +91,64 @@ impl Motor {
     }
 }
 
-/// A point-mass vehicle in SI units.
+/// Point-mass drag: the zero-lift drag coefficient against Mach number.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Vehicle {
+pub struct Drag {
     /// Drag reference area, m².
     pub ref_area_m2: f64,
-    /// Dry mass, kg.
-    pub dry_mass_kg: f64,
-    /// Propellant mass, kg.
-    pub propellant_mass_kg: f64,
     /// Drag coefficient against Mach.
     pub cd: Table1,
     /// Drag coefficient multiplier.
     pub cd_scale: f64,
+}
+
+/// Mass properties of a rigid body, full (at ignition) and empty (after burnout), in body
+/// axes (x forward, y right, z down) relative to the vehicle's structural reference point.
+/// Between the two they are interpolated linearly in the delivered impulse fraction, i.e.
+/// linearly in burned propellant mass (seed 003's assumption, vehicles.md §1.1 [A]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MassProperties {
+    /// CG position, full, m.
+    pub cg_full_m: Vec3,
+    /// CG position, empty, m.
+    pub cg_empty_m: Vec3,
+    /// Inertia tensor about the CG, full, kg m².
+    pub inertia_full_kgm2: Mat3,
+    /// Inertia tensor about the CG, empty, kg m².
+    pub inertia_empty_kgm2: Mat3,
+    /// Point about which the aerodynamic moments are given, m.
+    pub moment_reference_m: Vec3,
+}
+
+/// A vehicle in SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vehicle {
+    /// Dry mass, kg.
+    pub dry_mass_kg: f64,
+    /// Propellant mass, kg.
+    pub propellant_mass_kg: f64,
     /// Motor, if any.
     pub motor: Option<Motor>,
+    /// Point-mass drag (the point-mass model).
+    pub drag: Option<Drag>,
+    /// Mass properties (the rigid-body model).
+    pub mass_properties: Option<MassProperties>,
+    /// Aerodynamics (the rigid-body model).
+    pub aero: Aero,
 }
 
 impl Vehicle {
+    /// Fraction of the propellant burned by time `t_s`, in [0, 1]: the delivered impulse
+    /// fraction.
+    #[must_use]
+    pub fn burned_fraction(&self, t_s: f64) -> f64 {
+        self.motor.as_ref().map_or(0.0, |m| m.impulse_fraction(t_s))
+    }
+
     /// Mass at time `t_s`: propellant is expended in proportion to delivered impulse, kg.
     #[must_use]
     pub fn mass_kg(&self, t_s: f64) -> f64 {
-        match &self.motor {
-            Some(m) => self.dry_mass_kg + self.propellant_mass_kg * (1.0 - m.impulse_fraction(t_s)),
-            None => self.dry_mass_kg + self.propellant_mass_kg,
-        }
+        self.dry_mass_kg + self.propellant_mass_kg * (1.0 - self.burned_fraction(t_s))
     }
 }
 
@@ -114,35 +169,12 @@ pub struct Launch {
     pub azimuth_rad: f64,
     /// Rail length, m (0: no rail).
     pub rail_length_m: f64,
-}
-
-/// Gravity model.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Gravity {
-    /// The same gravity at every altitude, m/s².
-    Constant {
-        /// Gravity, m/s².
-        g_mps2: f64,
-    },
-    /// Inverse-square decrease with altitude above the site's sea level.
-    InverseSquare {
-        /// Gravity at mean sea level, m/s².
-        g0_mps2: f64,
-    },
-}
-
-impl Gravity {
-    /// Gravity (positive down) at altitude `alt_m` above mean sea level, m/s².
-    #[must_use]
-    pub fn at(&self, alt_m: f64) -> f64 {
-        match *self {
-            Gravity::Constant { g_mps2 } => g_mps2,
-            Gravity::InverseSquare { g0_mps2 } => {
-                let r = EARTH_MEAN_RADIUS_M / (EARTH_MEAN_RADIUS_M + alt_m);
-                g0_mps2 * r * r
-            }
-        }
-    }
+    /// Initial attitude relative to local NED, Euler 3-2-1 (yaw, pitch, roll), rad (6-DOF).
+    pub attitude_rad: [f64; 3],
+    /// Initial body rates (p, q, r), body axes, rad/s (6-DOF).
+    pub body_rates_radps: Vec3,
+    /// Whether `body_rates_radps` are relative to inertial space (else relative to the Earth).
+    pub body_rates_inertial: bool,
 }
 
 /// Events that end a run.
@@ -159,17 +191,21 @@ pub struct Termination {
 /// Everything one run needs, validated and in SI units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunInputs {
+    /// Dynamics model.
+    pub model: ModelKind,
     /// Vehicle.
     pub vehicle: Vehicle,
     /// Launch conditions.
     pub launch: Launch,
+    /// Earth model with the launch point as origin (and its gravity).
+    pub earth: Earth,
     /// Atmosphere.
     pub atmosphere: Atmosphere,
-    /// Gravity.
-    pub gravity: Gravity,
     /// Wind.
     pub wind: WindField,
-    /// Fixed RK4 step, s.
+    /// Integration method.
+    pub method: ode::Method,
+    /// Largest integration step, s (the RK4 step).
     pub dt_s: f64,
     /// Time budget, s.
     pub max_time_s: f64,
@@ -207,7 +243,7 @@ impl EndEvent {
 }
 
 /// Names of the summary metric columns, in the order of [`Summary::values`].
-pub const SUMMARY_COLUMNS: [&str; 22] = [
+pub const SUMMARY_COLUMNS: [&str; 31] = [
     "flight_time_s",
     "apogee_alt_m",
     "apogee_t_s",
@@ -226,14 +262,23 @@ pub const SUMMARY_COLUMNS: [&str; 22] = [
     "impact_lon_deg",
     "impact_speed_mps",
     "impact_angle_deg",
+    "impact_roll_deg",
+    "impact_pitch_deg",
+    "impact_yaw_deg",
+    "impact_alpha_total_deg",
     "max_speed_mps",
     "max_mach",
     "max_qbar_pa",
+    "max_qbar_t_s",
     "max_accel_mps2",
+    "max_alpha_total_deg",
+    "max_abs_p_dps",
+    "max_abs_q_dps",
+    "max_abs_r_dps",
 ];
 
 /// Summary metrics of one run. `None` where a metric does not apply (no impact when the run
-/// ends at apogee, no burnout without a motor).
+/// ends at apogee, no burnout without a motor, no attitude for the point mass).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Summary {
     /// The event that ended the run.
@@ -250,13 +295,13 @@ pub struct Summary {
     pub burnout_t_s: Option<f64>,
     /// Altitude at burnout, m.
     pub burnout_alt_m: Option<f64>,
-    /// Speed over the ground at burnout, m/s.
+    /// Speed relative to the Earth at burnout, m/s.
     pub burnout_speed_mps: Option<f64>,
     /// Time of leaving the rail, s.
     pub rail_exit_t_s: Option<f64>,
     /// Speed at rail exit, m/s.
     pub rail_exit_speed_mps: Option<f64>,
-    /// Impact point north of the launch point, m.
+    /// Impact point north of the launch point (launch NED axes), m.
     pub impact_n_m: Option<f64>,
     /// Impact point east of the launch point, m.
     pub impact_e_m: Option<f64>,
@@ -266,22 +311,32 @@ pub struct Summary {
     pub impact_crossrange_m: Option<f64>,
     /// Horizontal distance from launch to impact, m.
     pub impact_range_m: Option<f64>,
-    /// Impact latitude (local tangent plane mapped with WGS-84 radii of curvature), deg.
+    /// Impact geodetic latitude, deg.
     pub impact_lat_deg: Option<f64>,
     /// Impact longitude, deg.
     pub impact_lon_deg: Option<f64>,
-    /// Speed over the ground at impact, m/s.
+    /// Speed relative to the Earth at impact, m/s.
     pub impact_speed_mps: Option<f64>,
     /// Flight-path angle below the horizontal at impact, deg.
     pub impact_angle_deg: Option<f64>,
-    /// Highest speed over the ground, m/s.
+    /// Euler 3-2-1 attitude relative to local NED at impact (roll, pitch, yaw), deg.
+    pub impact_attitude_deg: Option<[f64; 3]>,
+    /// Total angle of attack at impact, deg.
+    pub impact_alpha_total_deg: Option<f64>,
+    /// Highest speed relative to the Earth, m/s.
     pub max_speed_mps: f64,
     /// Highest Mach number.
     pub max_mach: f64,
     /// Highest dynamic pressure, Pa.
     pub max_qbar_pa: f64,
+    /// Time of the highest dynamic pressure, s.
+    pub max_qbar_t_s: f64,
     /// Highest specific force (what an accelerometer reads), m/s².
     pub max_accel_mps2: f64,
+    /// Highest total angle of attack after leaving the rail, deg.
+    pub max_alpha_total_deg: Option<f64>,
+    /// Highest |p|, |q|, |r| (body rates relative to inertial space), deg/s.
+    pub max_abs_rates_dps: Option<[f64; 3]>,
     /// Integration steps taken.
     pub steps: u64,
 }
@@ -290,7 +345,9 @@ impl Summary {
     /// Metric values in the order of [`SUMMARY_COLUMNS`] (`steps` and `end_event` are
     /// columns of their own).
     #[must_use]
-    pub fn values(&self) -> [Option<f64>; 22] {
+    pub fn values(&self) -> [Option<f64>; 31] {
+        let att = |i: usize| self.impact_attitude_deg.map(|a| a[i]);
+        let rate = |i: usize| self.max_abs_rates_dps.map(|a| a[i]);
         [
             Some(self.flight_time_s),
             Some(self.apogee_alt_m),
@@ -310,28 +367,50 @@ impl Summary {
             self.impact_lon_deg,
             self.impact_speed_mps,
             self.impact_angle_deg,
+            att(0),
+            att(1),
+            att(2),
+            self.impact_alpha_total_deg,
             Some(self.max_speed_mps),
             Some(self.max_mach),
             Some(self.max_qbar_pa),
+            Some(self.max_qbar_t_s),
             Some(self.max_accel_mps2),
+            self.max_alpha_total_deg,
+            rate(0),
+            rate(1),
+            rate(2),
         ]
     }
 }
 
 /// Names of the trajectory columns (after `run_index`), in the order of
 /// [`TrajectoryPoint::values`].
-pub const TRAJECTORY_COLUMNS: [&str; 11] = [
+pub const TRAJECTORY_COLUMNS: [&str; 24] = [
     "t_s",
+    "lat_deg",
+    "lon_deg",
+    "alt_m",
     "pos_n_m",
     "pos_e_m",
-    "alt_m",
+    "pos_d_m",
     "vel_n_mps",
     "vel_e_mps",
     "vel_d_mps",
+    "roll_deg",
+    "pitch_deg",
+    "yaw_deg",
+    "p_dps",
+    "q_dps",
+    "r_dps",
+    "alpha_deg",
+    "beta_deg",
     "mach",
     "qbar_pa",
+    "airspeed_mps",
     "mass_kg",
     "accel_mps2",
+    "thrust_n",
 ];
 
 /// One sample of a time history.
@@ -339,44 +418,68 @@ pub const TRAJECTORY_COLUMNS: [&str; 11] = [
 pub struct TrajectoryPoint {
     /// Time since launch, s.
     pub t_s: f64,
-    /// Position north of the launch point, m.
-    pub pos_n_m: f64,
-    /// Position east of the launch point, m.
-    pub pos_e_m: f64,
-    /// Altitude above mean sea level, m.
+    /// Geodetic latitude, deg.
+    pub lat_deg: f64,
+    /// Longitude, deg.
+    pub lon_deg: f64,
+    /// Altitude above mean sea level (the ellipsoid or sphere for round Earths), m.
     pub alt_m: f64,
-    /// Velocity north, m/s.
-    pub vel_n_mps: f64,
-    /// Velocity east, m/s.
-    pub vel_e_mps: f64,
-    /// Velocity down, m/s.
-    pub vel_d_mps: f64,
+    /// Position relative to the launch point in the launch point's NED axes, m.
+    pub pos_ned_m: [f64; 3],
+    /// Velocity relative to the Earth, local NED, m/s.
+    pub vel_ned_mps: [f64; 3],
+    /// Euler 3-2-1 attitude relative to local NED (roll, pitch, yaw), deg (6-DOF).
+    pub attitude_deg: Option<[f64; 3]>,
+    /// Body rates relative to inertial space (p, q, r), deg/s (6-DOF).
+    pub rates_dps: Option<[f64; 3]>,
+    /// Angle of attack and sideslip, deg (6-DOF).
+    pub alpha_beta_deg: Option<[f64; 2]>,
     /// Mach number.
     pub mach: f64,
     /// Dynamic pressure, Pa.
     pub qbar_pa: f64,
+    /// Airspeed, m/s.
+    pub airspeed_mps: f64,
     /// Mass, kg.
     pub mass_kg: f64,
     /// Specific force magnitude, m/s².
     pub accel_mps2: f64,
+    /// Thrust, N.
+    pub thrust_n: f64,
 }
 
 impl TrajectoryPoint {
     /// Values in the order of [`TRAJECTORY_COLUMNS`].
     #[must_use]
-    pub fn values(&self) -> [f64; 11] {
+    pub fn values(&self) -> [Option<f64>; 24] {
+        let att = |i: usize| self.attitude_deg.map(|a| a[i]);
+        let rate = |i: usize| self.rates_dps.map(|a| a[i]);
+        let ab = |i: usize| self.alpha_beta_deg.map(|a| a[i]);
         [
-            self.t_s,
-            self.pos_n_m,
-            self.pos_e_m,
-            self.alt_m,
-            self.vel_n_mps,
-            self.vel_e_mps,
-            self.vel_d_mps,
-            self.mach,
-            self.qbar_pa,
-            self.mass_kg,
-            self.accel_mps2,
+            Some(self.t_s),
+            Some(self.lat_deg),
+            Some(self.lon_deg),
+            Some(self.alt_m),
+            Some(self.pos_ned_m[0]),
+            Some(self.pos_ned_m[1]),
+            Some(self.pos_ned_m[2]),
+            Some(self.vel_ned_mps[0]),
+            Some(self.vel_ned_mps[1]),
+            Some(self.vel_ned_mps[2]),
+            att(0),
+            att(1),
+            att(2),
+            rate(0),
+            rate(1),
+            rate(2),
+            ab(0),
+            ab(1),
+            Some(self.mach),
+            Some(self.qbar_pa),
+            Some(self.airspeed_mps),
+            Some(self.mass_kg),
+            Some(self.accel_mps2),
+            Some(self.thrust_n),
         ]
     }
 }

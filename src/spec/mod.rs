@@ -89,7 +89,10 @@ pub struct CampaignSpec {
     /// Atmosphere model.
     #[serde(default)]
     pub atmosphere: AtmosphereSpec,
-    /// Gravity model.
+    /// Earth model (shape, rotation, gravitation).
+    #[serde(default)]
+    pub earth: EarthSpec,
+    /// Gravity of the flat Earth.
     #[serde(default)]
     pub gravity: GravitySpec,
     /// Wind scenarios, each crossed with every grid cell.
@@ -115,10 +118,44 @@ pub struct CampaignSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ModelKind {
-    /// 3-DOF translational point mass over a flat, non-rotating Earth.
+    /// 3-DOF translational point mass.
     PointMass,
-    /// Rigid-body 6-DOF (reserved in schema v1; not yet implemented).
+    /// 6-DOF rigid body (needs `vehicle.mass_properties` and `vehicle.aero`).
     SixDof,
+}
+
+/// Earth model.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EarthSpec {
+    /// Shape.
+    #[serde(default)]
+    pub model: EarthModelSpec,
+    /// Sphere radius; default the mean radius 6 371 008.8 m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius_m: Option<f64>,
+    /// Gravitational parameter; default WGS-84 3.986004418e14 m^3/s^2.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gm_m3ps2: Option<f64>,
+    /// Rotation rate about the polar axis; default WGS-84 7.292115e-5 rad/s (0: non-rotating).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub omega_radps: Option<f64>,
+    /// Second zonal harmonic of the ellipsoid's gravitation; default WGS-84 1.08262982e-3.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub j2: Option<f64>,
+}
+
+/// Earth shapes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EarthModelSpec {
+    /// Flat and non-rotating, with the `gravity` block's gravity.
+    #[default]
+    Flat,
+    /// Sphere with inverse-square gravitation, rotating unless `omega_radps: 0`.
+    Sphere,
+    /// WGS-84 ellipsoid, rotating, with J2 gravitation.
+    Wgs84,
 }
 
 /// A point-mass vehicle.
@@ -141,14 +178,46 @@ pub struct VehicleSpec {
     /// Propellant mass, expended in proportion to the delivered impulse.
     #[serde(default)]
     pub propellant_mass_kg: f64,
-    /// Drag coefficient table against Mach number.
-    pub drag: DragSpec,
+    /// Drag coefficient table against Mach number (the point-mass model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drag: Option<DragSpec>,
     /// Multiplier of the drag coefficient (for dispersions).
     #[serde(default = "one")]
     pub cd_scale: f64,
     /// Rocket motor, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub motor: Option<MotorSpec>,
+    /// CG and inertia, full and empty (the 6-DOF model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_properties: Option<MassPropertiesSpec>,
+    /// Aerodynamic model (the 6-DOF model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub aero: Option<aero::AeroSpec>,
+}
+
+/// Mass properties of a rigid body in body axes (x forward, y right, z down), positions
+/// relative to a structural reference point of the user's choice. Inertia tensors are about
+/// the CG, as `[ixx, iyy, izz, ixy, ixz, iyz]` with the products of inertia defined
+/// positive, I_xy = integral of x y dm (the tensor is [[ixx, -ixy, -ixz], [-ixy, iyy, -iyz],
+/// [-ixz, -iyz, izz]], NASA RP-1207 §2). Between full and empty, values are interpolated
+/// linearly in burned propellant.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MassPropertiesSpec {
+    /// CG position with full propellant.
+    #[serde(default)]
+    pub cg_full_m: [f64; 3],
+    /// CG position after burnout; default: the full one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cg_empty_m: Option<[f64; 3]>,
+    /// Inertia about the CG with full propellant.
+    pub inertia_full_kgm2: [f64; 6],
+    /// Inertia about the CG after burnout; default: the full one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertia_empty_kgm2: Option<[f64; 6]>,
+    /// Point about which the aerodynamic moments are given; default: the full CG.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moment_reference_m: Option<[f64; 3]>,
 }
 
 /// Drag coefficient against Mach number (zero-lift drag along the air-relative velocity).
@@ -175,6 +244,17 @@ pub struct MotorSpec {
     /// Multiplier of the burn time (thrust divided by it, so the impulse is unchanged).
     #[serde(default = "one")]
     pub burn_time_scale: f64,
+    /// Thrust misalignment in pitch: the thrust vector is rotated from body x toward -z
+    /// (nose-up side) by this angle (6-DOF).
+    #[serde(default)]
+    pub misalignment_pitch_deg: f64,
+    /// Thrust misalignment in yaw: rotated from body x toward +y (6-DOF).
+    #[serde(default)]
+    pub misalignment_yaw_deg: f64,
+    /// Point of application of the thrust (nozzle exit centre) in body axes; its lateral
+    /// components are the thrust offset (6-DOF). Default: on the axis at the full CG.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position_m: Option<[f64; 3]>,
 }
 
 /// Launch site and initial velocity.
@@ -202,6 +282,32 @@ pub struct LaunchSpec {
     /// Launch rail length: motion is constrained to the launch direction until this distance.
     #[serde(default)]
     pub rail_length_m: f64,
+    /// Initial yaw (Euler 3-2-1, relative to local NED; 6-DOF); default: the azimuth.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub yaw_deg: Option<f64>,
+    /// Initial pitch; default: the elevation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pitch_deg: Option<f64>,
+    /// Initial roll; default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roll_deg: Option<f64>,
+    /// Initial body rates (p, q, r) in body axes (6-DOF; zero with a rail).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body_rates_dps: Option<[f64; 3]>,
+    /// What `body_rates_dps` are relative to.
+    #[serde(default)]
+    pub body_rates_frame: RatesFrame,
+}
+
+/// Reference of initial body rates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RatesFrame {
+    /// Relative to the Earth (the body at rest on a rotating Earth has zero rates).
+    #[default]
+    Earth,
+    /// Relative to inertial space.
+    Inertial,
 }
 
 /// Atmosphere model.
@@ -670,8 +776,14 @@ pub struct IntegratorSpec {
     /// Method.
     #[serde(default)]
     pub method: IntegratorMethod,
-    /// Step size.
+    /// Step size (RK4) or largest step (DOPRI5).
     pub dt_s: f64,
+    /// Relative error tolerance per step (DOPRI5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rtol: Option<f64>,
+    /// Absolute error tolerance per step (DOPRI5), in the units of each state.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub atol: Option<f64>,
     /// Time budget: a run that reaches it without a termination event fails.
     pub max_time_s: f64,
 }
@@ -683,6 +795,8 @@ pub enum IntegratorMethod {
     /// Classical fixed-step fourth-order Runge-Kutta.
     #[default]
     Rk4,
+    /// Dormand-Prince 5(4), adaptive, with error control.
+    Dopri5,
 }
 
 /// Termination events. Ground impact always ends a run.
@@ -739,6 +853,10 @@ pub struct TrajectorySpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunDoc {
+    /// The dynamics model.
+    pub model: ModelKind,
+    /// The Earth.
+    pub earth: EarthSpec,
     /// The vehicle.
     pub vehicle: VehicleSpec,
     /// Launch conditions.

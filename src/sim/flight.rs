@@ -1,0 +1,553 @@
+//! The flight driver shared by the point-mass and the rigid-body models.
+//!
+//! A model ([`Dynamics`]) supplies the state derivative; the driver owns everything else:
+//! phases (on the rail or free, burning or coasting, which discrete gusts have started), the
+//! integration steps, event location, running maxima, time-history sampling and the summary.
+//!
+//! State layout of every model: `y[0..3]` position and `y[3..6]` velocity in the inertial
+//! frame of the run's [`crate::earth::Earth`] (m, m/s), `y[N-1]` the distance flown through the
+//! air (m, the abscissa of the discrete gusts); the rigid body keeps its attitude and rates in
+//! between.
+//!
+//! Steps are RK4 steps on the grid k dt or adaptive Dormand-Prince steps ([`super::ode`]),
+//! shortened to land exactly on the burnout time, the termination time and time-triggered
+//! gust starts, where the forces change discontinuously; each phase is evaluated with its own
+//! forces, so a step never straddles a discontinuity. Events are located inside the step on
+//! its dense output: rail exit (the distance along the rail reaching the rail length; the run
+//! restarts from the exact exit point), altitude-triggered gust starts, apogee (the vertical
+//! velocity relative to the Earth crossing zero upward to downward), ground impact (altitude
+//! crossing `ground_alt_m` downward) and the end time. The maximum dynamic pressure is
+//! located by a parabola through the three step-end values around the first interior
+//! maximum and evaluated on the dense output. Other maxima are taken at step ends and event
+//! points.
+//!
+//! Rail constraint (any Earth): the rail is fixed to the Earth. While on it, the acceleration
+//! relative to the Earth is projected on the rail direction u (the vehicle cannot sink into
+//! the pad: a negative projection at rest is zeroed), and the inertial acceleration is
+//! rebuilt from it with the Coriolis and centripetal terms, a_i = (a_rel . u) u + 2 w x v_rel +
+//! w x (w x r) (Stevens, Lewis and Johnson 2016, eq. 1.7-5).
+
+use super::ode::{OdeError, Span, Stepper};
+use super::{EndEvent, RunInputs, RunOutput, SimFailure, Summary, TrajectoryPoint};
+use crate::earth::{Earth, Local};
+use crate::math::{Vec3, add, cross, dot, mul_t_vec, norm, scale, sub};
+use crate::wind::flight_path_axes;
+use crate::wind::realisation::{Realisation, TurbulenceConfig, axes_heading_pitch};
+use crate::wind::turbulence::TurbulenceSample;
+
+/// Phase flags that select the force model of a step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Phase {
+    /// On the launch rail.
+    pub on_rail: bool,
+    /// The motor is burning.
+    pub burning: bool,
+    /// Air distance at the start of each axis's gust; NaN before it starts.
+    pub gust_origin_m: [f64; 3],
+}
+
+/// Air-relative quantities a model reports with each derivative evaluation.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Obs {
+    /// Mach number.
+    pub mach: f64,
+    /// Dynamic pressure, Pa.
+    pub qbar_pa: f64,
+    /// Airspeed, m/s.
+    pub airspeed_mps: f64,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Specific force magnitude, m/s².
+    pub accel_mps2: f64,
+    /// Thrust, N.
+    pub thrust_n: f64,
+    /// Angle of attack, sideslip and total angle of attack, rad (6-DOF).
+    pub incidence_rad: Option<[f64; 3]>,
+}
+
+/// A dynamics model with `N` states.
+pub trait Dynamics<const N: usize> {
+    /// The state at t = 0.
+    fn initial_state(&self, inp: &RunInputs) -> [f64; N];
+    /// State derivative and observations at (t, y) in `phase`.
+    fn eval(&mut self, inp: &RunInputs, phase: &Phase, t: f64, y: &[f64; N]) -> ([f64; N], Obs);
+    /// Projects a state back onto its manifold (unit quaternion).
+    fn project(_y: &mut [f64; N]) {}
+    /// Attitude relative to local NED (yaw, pitch, roll, rad) and body rates relative to
+    /// inertial space (rad/s), for models that have them.
+    fn attitude(&self, _local: &Local, _y: &[f64; N]) -> Option<([f64; 3], Vec3)> {
+        None
+    }
+}
+
+/// Position and Earth-relative velocity of a state.
+#[derive(Debug, Clone, Copy)]
+pub struct Kin {
+    /// Where the state is.
+    pub local: Local,
+    /// Velocity relative to the Earth, local NED, m/s.
+    pub vel_ned_mps: Vec3,
+}
+
+/// Kinematics of state `y` at time `t`.
+#[must_use]
+pub fn kin<const N: usize>(earth: &Earth, t: f64, y: &[f64; N]) -> Kin {
+    let r = [y[0], y[1], y[2]];
+    let v = [y[3], y[4], y[5]];
+    let local = earth.locate(t, r);
+    let vel_ned_mps = earth.vel_ned_mps(&local, r, v);
+    Kin { local, vel_ned_mps }
+}
+
+/// The air's motion at a state: wind velocity (NED, m/s) and, when the turbulence has angular
+/// components, the gust angular rates in the turbulence axes rotated to NED (rad/s).
+pub fn air_motion(
+    inp: &RunInputs,
+    turbulence: Option<&mut Realisation>,
+    phase: &Phase,
+    t: f64,
+    k: &Kin,
+    air_distance_m: f64,
+) -> (Vec3, Option<Vec3>) {
+    let agl_m = k.local.alt_m - inp.launch.alt_m;
+    let p = k.local.pos_ned0_m;
+    // Steady wind, then the gusts and the turbulence, whose axes follow the velocity relative
+    // to the steady wind.
+    let steady = inp.wind.steady_ned_mps(p[0], p[1], agl_m, k.local.alt_m);
+    let v_rel = sub(k.vel_ned_mps, steady);
+    let mut w = steady;
+    if inp.wind.gusts.iter().any(Option::is_some) {
+        let axes = flight_path_axes(v_rel);
+        for (i, g) in inp.wind.gusts.iter().enumerate() {
+            if let Some(g) = g.as_ref().filter(|_| phase.gust_origin_m[i].is_finite()) {
+                w = add(w, scale(axes[i], g.velocity_mps(air_distance_m - phase.gust_origin_m[i])));
+            }
+        }
+    }
+    let mut rates = None;
+    if let Some(turb) = turbulence {
+        let s = turb.at(t, norm(v_rel), agl_m);
+        let (h, pitch) = axes_heading_pitch(agl_m, steady, v_rel);
+        w = add(w, rotate_to_ned([s.u_mps, s.v_mps, s.w_mps], h, pitch));
+        if has_rates(&s) {
+            rates = Some(rotate_to_ned([s.p_rps, s.q_rps, s.r_rps], h, pitch));
+        }
+    }
+    (w, rates)
+}
+
+fn has_rates(s: &TurbulenceSample) -> bool {
+    s.p_rps != 0.0 || s.q_rps != 0.0 || s.r_rps != 0.0
+}
+
+/// Components in axes of heading `h` and pitch `p` (x along the heading, pitched up by p;
+/// y horizontal to the right) rotated to NED.
+fn rotate_to_ned(v: Vec3, h: f64, p: f64) -> Vec3 {
+    let (sh, ch) = h.sin_cos();
+    let (sp, cp) = p.sin_cos();
+    let [u, vv, w] = v;
+    [u * cp * ch - vv * sh + w * sp * ch, u * cp * sh + vv * ch + w * sp * sh, -u * sp + w * cp]
+}
+
+/// The rail constraint applied to the inertial acceleration `a_i` of a state at position
+/// `r_i` with velocity `v_i`; `u_i` is the rail direction in inertial axes.
+#[must_use]
+pub fn rail_constrained(earth: &Earth, r_i: Vec3, v_i: Vec3, a_i: Vec3, u_i: Vec3) -> Vec3 {
+    let w = earth.omega_i();
+    let v_rel = sub(v_i, cross(w, r_i));
+    let transport = add(scale(cross(w, v_rel), 2.0), cross(w, cross(w, r_i)));
+    let mut a_along = dot(sub(a_i, transport), u_i);
+    if dot(v_rel, u_i) <= 0.0 && a_along < 0.0 {
+        a_along = 0.0;
+    }
+    add(scale(u_i, a_along), transport)
+}
+
+/// The rail direction in inertial axes at a state located at `local` (the launch direction
+/// in the local NED axes, which on a rail of a few metres are the launch point's).
+#[must_use]
+pub fn rail_dir_i(inp: &RunInputs, local: &Local) -> Vec3 {
+    mul_t_vec(&local.c_ned_i, inp.launch.dir_ned)
+}
+
+/// Running maxima.
+#[derive(Debug, Clone, Copy, Default)]
+struct Maxima {
+    speed_mps: f64,
+    mach: f64,
+    qbar_pa: f64,
+    qbar_t_s: f64,
+    accel_mps2: f64,
+    alt_m: f64,
+    alt_t_s: f64,
+    alt_downrange_m: f64,
+    alpha_total_rad: f64,
+    abs_rates_radps: Vec3,
+}
+
+fn downrange(inp: &RunInputs, k: &Kin) -> f64 {
+    let (s, c) = inp.launch.azimuth_rad.sin_cos();
+    k.local.pos_ned0_m[0] * c + k.local.pos_ned0_m[1] * s
+}
+
+/// The driver's view of a run in progress.
+struct Flight<'a, M, const N: usize> {
+    inp: &'a RunInputs,
+    model: M,
+    phase: Phase,
+    max: Maxima,
+    /// Step-end dynamic pressures (t, qbar) of the last two step ends, for the maximum.
+    qbar_hist: [(f64, f64); 2],
+    qbar_peak_found: bool,
+    samples: Option<(f64, u64, Vec<TrajectoryPoint>)>,
+    steps: u64,
+    burnout: Option<(f64, f64, f64)>,
+    rail_exit: Option<(f64, f64)>,
+}
+
+impl<M: Dynamics<N>, const N: usize> Flight<'_, M, N> {
+    fn point(&self, t: f64, y: &[f64; N], k: &Kin, obs: &Obs) -> TrajectoryPoint {
+        let att = self.model.attitude(&k.local, y);
+        TrajectoryPoint {
+            t_s: t,
+            lat_deg: k.local.lat_rad.to_degrees(),
+            lon_deg: k.local.lon_rad.to_degrees(),
+            alt_m: k.local.alt_m,
+            pos_ned_m: k.local.pos_ned0_m,
+            vel_ned_mps: k.vel_ned_mps,
+            attitude_deg: att.map(|(e, _)| [e[2].to_degrees(), e[1].to_degrees(), e[0].to_degrees()]),
+            rates_dps: att.map(|(_, w)| w.map(f64::to_degrees)),
+            alpha_beta_deg: obs.incidence_rad.map(|i| [i[0].to_degrees(), i[1].to_degrees()]),
+            mach: obs.mach,
+            qbar_pa: obs.qbar_pa,
+            airspeed_mps: obs.airspeed_mps,
+            mass_kg: obs.mass_kg,
+            accel_mps2: obs.accel_mps2,
+            thrust_n: obs.thrust_n,
+        }
+    }
+
+    fn update(&mut self, t: f64, y: &[f64; N], obs: &Obs) {
+        let k = kin(&self.inp.earth, t, y);
+        let m = &mut self.max;
+        m.speed_mps = m.speed_mps.max(norm(k.vel_ned_mps));
+        m.mach = m.mach.max(obs.mach);
+        if obs.qbar_pa > m.qbar_pa {
+            m.qbar_pa = obs.qbar_pa;
+            m.qbar_t_s = t;
+        }
+        m.accel_mps2 = m.accel_mps2.max(obs.accel_mps2);
+        if k.local.alt_m > m.alt_m {
+            m.alt_m = k.local.alt_m;
+            m.alt_t_s = t;
+            m.alt_downrange_m = downrange(self.inp, &k);
+        }
+        if let Some(inc) = obs.incidence_rad.filter(|_| !self.phase.on_rail) {
+            m.alpha_total_rad = m.alpha_total_rad.max(inc[2]);
+        }
+        if let Some((_, w)) = self.model.attitude(&k.local, y) {
+            for (m, w) in m.abs_rates_radps.iter_mut().zip(w) {
+                *m = m.max(w.abs());
+            }
+        }
+    }
+
+    /// Samples the dense output of `span` at grid times in (span.t0, t_end].
+    fn sample(&mut self, span: &Span<N>, t_end: f64) {
+        let Some((every_s, mut next_k, mut points)) = self.samples.take() else { return };
+        loop {
+            let ts = next_k as f64 * every_s;
+            if ts > t_end * (1.0 + 1e-14) {
+                break;
+            }
+            let mut y = span.state_at(ts);
+            M::project(&mut y);
+            let (_, obs) = self.model.eval(self.inp, &self.phase, ts, &y);
+            let k = kin(&self.inp.earth, ts, &y);
+            points.push(self.point(ts, &y, &k, &obs));
+            next_k += 1;
+        }
+        self.samples = Some((every_s, next_k, points));
+    }
+
+    /// Tracks the dynamic pressure at step ends and, at its first interior maximum, refines
+    /// the maximum with a parabola through the last three step-end values.
+    fn track_qbar(&mut self, span: &Span<N>, prev: Option<&Span<N>>, t1: f64, q1: f64) {
+        let [(ta, qa), (tb, qb)] = self.qbar_hist;
+        self.qbar_hist = [(tb, qb), (t1, q1)];
+        if self.qbar_peak_found || !(qb > qa && qb >= q1) || !ta.is_finite() {
+            return;
+        }
+        self.qbar_peak_found = true;
+        // Vertex of the parabola through (ta, qa), (tb, qb), (t1, q1).
+        let (d1, d2) = (tb - ta, t1 - tb);
+        let (s1, s2) = ((qb - qa) / d1, (q1 - qb) / d2);
+        let curv = (s2 - s1) / (d1 + d2);
+        if curv >= 0.0 {
+            return;
+        }
+        let tv = (0.5 * (ta + tb) - s1 / (2.0 * curv)).clamp(ta, t1);
+        let on = if tv >= span.t0 { Some(span) } else { prev.filter(|p| tv >= p.t0) };
+        if let Some(sp) = on {
+            let mut y = sp.state_at(tv);
+            M::project(&mut y);
+            let (_, obs) = self.model.eval(self.inp, &self.phase, tv, &y);
+            if obs.qbar_pa > self.max.qbar_pa {
+                self.max.qbar_pa = obs.qbar_pa;
+                self.max.qbar_t_s = tv;
+            }
+        }
+    }
+}
+
+fn ode_failure(e: OdeError) -> SimFailure {
+    SimFailure { message: format!("integration failed: {e}") }
+}
+
+/// Simulates one run with the model of its inputs.
+pub fn simulate(inp: &RunInputs) -> Result<RunOutput, SimFailure> {
+    let turbulence = |span: bool| -> Result<Option<Realisation>, SimFailure> {
+        inp.wind
+            .turbulence
+            .as_ref()
+            .map(|c| {
+                let c = if span { *c } else { TurbulenceConfig { span_m: None, ..*c } };
+                Realisation::new(&c, inp.seed, inp.run_index, inp.dt_s)
+                    .map_err(|e| SimFailure { message: format!("turbulence: {e}") })
+            })
+            .transpose()
+    };
+    match inp.model {
+        super::ModelKind::PointMass => {
+            // The point mass has no attitude: it uses the linear gust components only, so
+            // the angular ones (and their filters) are not generated.
+            run(inp, super::point_mass::PointMass::new(turbulence(false)?))
+        }
+        super::ModelKind::RigidBody => run(inp, super::rigid_body::RigidBody::new(inp, turbulence(true)?)?),
+    }
+}
+
+fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunOutput, SimFailure> {
+    let l = &inp.launch;
+    let burnout_s = inp.vehicle.motor.as_ref().map(|m| m.burn_time_s());
+    let gust_start = inp.wind.gusts.map(|g| g.map_or(f64::INFINITY, |g| g.start_s));
+    let phase = Phase {
+        on_rail: l.rail_length_m > 0.0,
+        burning: burnout_s.is_some_and(|b| b > 0.0),
+        gust_origin_m: std::array::from_fn(|i| {
+            let at_start = gust_start[i] <= 0.0 || inp.wind.gust_start_alt_m[i] == Some(l.alt_m);
+            if at_start { 0.0 } else { f64::NAN }
+        }),
+    };
+    let mut f = Flight {
+        inp,
+        model,
+        phase,
+        max: Maxima { alt_m: l.alt_m, ..Maxima::default() },
+        qbar_hist: [(f64::NAN, 0.0), (0.0, 0.0)],
+        qbar_peak_found: false,
+        samples: None,
+        steps: 0,
+        burnout: None,
+        rail_exit: None,
+    };
+    let mut stepper = Stepper::<N>::new(inp.method);
+    let mut t = 0.0;
+    let mut y = f.model.initial_state(inp);
+    let (mut f0, obs0) = f.model.eval(inp, &f.phase, t, &y);
+    if let Some(every_s) = inp.trajectory_every_s {
+        let k = kin(&inp.earth, t, &y);
+        f.samples = Some((every_s, 1, vec![f.point(t, &y, &k, &obs0)]));
+    }
+    f.update(t, &y, &obs0);
+    f.qbar_hist[1] = (0.0, obs0.qbar_pa);
+    let mut apogee_seen = false;
+    let mut prev_span: Option<Span<N>> = None;
+    let ground = inp.termination.ground_alt_m;
+    let earth = &inp.earth;
+    let alt_of = |t: f64, s: &[f64; N]| earth.locate(t, [s[0], s[1], s[2]]).alt_m;
+    let vd_of = |t: f64, s: &[f64; N]| kin(earth, t, s).vel_ned_mps[2];
+    let rail_s = |t: f64, s: &[f64; N]| {
+        dot(earth.locate(t, [s[0], s[1], s[2]]).pos_ned0_m, l.dir_ned) - l.rail_length_m
+    };
+
+    loop {
+        if t >= inp.max_time_s {
+            return Err(SimFailure {
+                message: format!(
+                    "no termination event within max_time_s = {} s (altitude {:.1} m at the end)",
+                    inp.max_time_s,
+                    alt_of(t, &y)
+                ),
+            });
+        }
+        // The next breakpoint bounds the step.
+        let mut t_stop = inp.max_time_s;
+        let breakpoints =
+            [burnout_s.filter(|_| f.phase.burning), inp.termination.time_s].into_iter().flatten();
+        for bp in breakpoints.chain(gust_start) {
+            if bp > t && bp < t_stop {
+                t_stop = bp;
+            }
+        }
+        let phase = f.phase;
+        let (span, obs1) = {
+            let model = &mut f.model;
+            stepper
+                .step(&mut |tt, yy| model.eval(inp, &phase, tt, yy), t, &y, &f0, t_stop, M::project)
+                .map_err(ode_failure)?
+        };
+        f.steps += 1;
+        let (t1, y1, f1) = (span.t1, span.y1, span.f1);
+        if y1.iter().any(|v| !v.is_finite()) {
+            return Err(SimFailure { message: format!("non-finite state at t = {t1} s") });
+        }
+
+        // Rail exit restarts the integration from the exact exit point with free-flight forces.
+        if f.phase.on_rail && rail_s(t1, &y1) >= 0.0 {
+            let te = span.locate(rail_s);
+            let mut ye = span.state_at(te);
+            M::project(&mut ye);
+            f.sample(&span, te);
+            f.rail_exit = Some((te, norm(kin(earth, te, &ye).vel_ned_mps)));
+            f.phase.on_rail = false;
+            let (fe, obse) = f.model.eval(inp, &f.phase, te, &ye);
+            f.update(te, &ye, &obse);
+            (t, y, f0) = (te, ye, fe);
+            prev_span = None;
+            continue;
+        }
+
+        // Gusts triggered by altitude start at the located crossing; the gust is zero there
+        // with zero slope, so the step need not be repeated.
+        let mut gust_started = false;
+        for (i, alt) in inp.wind.gust_start_alt_m.iter().enumerate() {
+            if let Some(a) = alt.filter(|_| f.phase.gust_origin_m[i].is_nan()) {
+                let (g0, g1) = (alt_of(t, &y) - a, alt_of(t1, &y1) - a);
+                if g0 != 0.0 && (g1 == 0.0 || g0.signum() != g1.signum()) {
+                    let te = span.locate(|tt, s| alt_of(tt, s) - a);
+                    f.phase.gust_origin_m[i] = span.state_at(te)[N - 1];
+                    gust_started = true;
+                }
+            }
+        }
+
+        if !apogee_seen && vd_of(t, &y) < 0.0 && vd_of(t1, &y1) >= 0.0 {
+            apogee_seen = true;
+            let ta = span.locate(vd_of);
+            let mut ya = span.state_at(ta);
+            M::project(&mut ya);
+            let ka = kin(earth, ta, &ya);
+            if ka.local.alt_m >= f.max.alt_m {
+                f.max.alt_m = ka.local.alt_m;
+                f.max.alt_t_s = ta;
+                f.max.alt_downrange_m = downrange(inp, &ka);
+            }
+            if inp.termination.at_apogee {
+                return Ok(finish(f, (EndEvent::Apogee, ta, &ya), &span));
+            }
+        }
+
+        if alt_of(t, &y) > ground && alt_of(t1, &y1) <= ground {
+            let te = span.locate(|tt, s| alt_of(tt, s) - ground);
+            let mut ye = span.state_at(te);
+            M::project(&mut ye);
+            return Ok(finish(f, (EndEvent::Ground, te, &ye), &span));
+        }
+
+        f.sample(&span, t1);
+        f.update(t1, &y1, &obs1);
+        f.track_qbar(&span, prev_span.as_ref(), t1, obs1.qbar_pa);
+        (t, y, f0) = (t1, y1, f1);
+        prev_span = Some(span);
+        if gust_started {
+            f0 = f.model.eval(inp, &f.phase, t, &y).0;
+        }
+
+        if inp.termination.time_s == Some(t) {
+            let last = prev_span.take().expect("a step was taken");
+            return Ok(finish(f, (EndEvent::Time, t, &y), &last));
+        }
+        let mut restart = false;
+        for (origin, start) in f.phase.gust_origin_m.iter_mut().zip(gust_start) {
+            if start == t {
+                *origin = y[N - 1];
+                restart = true;
+            }
+        }
+        if f.phase.burning && burnout_s == Some(t) {
+            let k = kin(earth, t, &y);
+            f.burnout = Some((t, k.local.alt_m, norm(k.vel_ned_mps)));
+            f.phase.burning = false;
+            restart = true;
+        }
+        if restart {
+            f0 = f.model.eval(inp, &f.phase, t, &y).0;
+        }
+    }
+}
+
+/// The outputs of a flight that ended with `end = (event, te, ye)` inside `span`.
+fn finish<M: Dynamics<N>, const N: usize>(
+    mut f: Flight<'_, M, N>,
+    end: (EndEvent, f64, &[f64; N]),
+    span: &Span<N>,
+) -> RunOutput {
+    let inp = f.inp;
+    let (end_event, te, ye) = end;
+    let (_, obs) = f.model.eval(inp, &f.phase, te, ye);
+    f.update(te, ye, &obs);
+    let ke = kin(&inp.earth, te, ye);
+    f.sample(span, te);
+    let end_point = f.point(te, ye, &ke, &obs);
+    let trajectory = match f.samples.take() {
+        Some((_, _, mut points)) => {
+            if points.last().is_none_or(|p| p.t_s < te) {
+                points.push(end_point);
+            }
+            points
+        }
+        None => Vec::new(),
+    };
+    let ground = end_event == EndEvent::Ground;
+    let at = |v: f64| ground.then_some(v);
+    let [n, e, _] = ke.local.pos_ned0_m;
+    let (s, c) = inp.launch.azimuth_rad.sin_cos();
+    let v = ke.vel_ned_mps;
+    let attitude = f.model.attitude(&ke.local, ye);
+    let max = f.max;
+    let summary = Summary {
+        end_event,
+        flight_time_s: te,
+        apogee_alt_m: max.alt_m,
+        apogee_t_s: max.alt_t_s,
+        apogee_downrange_m: max.alt_downrange_m,
+        burnout_t_s: f.burnout.map(|b| b.0),
+        burnout_alt_m: f.burnout.map(|b| b.1),
+        burnout_speed_mps: f.burnout.map(|b| b.2),
+        rail_exit_t_s: f.rail_exit.map(|r| r.0),
+        rail_exit_speed_mps: f.rail_exit.map(|r| r.1),
+        impact_n_m: at(n),
+        impact_e_m: at(e),
+        impact_downrange_m: at(n * c + e * s),
+        impact_crossrange_m: at(-n * s + e * c),
+        impact_range_m: at(n.hypot(e)),
+        impact_lat_deg: at(ke.local.lat_rad.to_degrees()),
+        impact_lon_deg: at(ke.local.lon_rad.to_degrees()),
+        impact_speed_mps: at(norm(v)),
+        impact_angle_deg: at(v[2].atan2(v[0].hypot(v[1])).to_degrees()),
+        impact_attitude_deg: attitude
+            .filter(|_| ground)
+            .map(|(a, _)| [a[2].to_degrees(), a[1].to_degrees(), a[0].to_degrees()]),
+        impact_alpha_total_deg: obs.incidence_rad.filter(|_| ground).map(|i| i[2].to_degrees()),
+        max_speed_mps: max.speed_mps,
+        max_mach: max.mach,
+        max_qbar_pa: max.qbar_pa,
+        max_qbar_t_s: max.qbar_t_s,
+        max_accel_mps2: max.accel_mps2,
+        max_alpha_total_deg: obs.incidence_rad.map(|_| max.alpha_total_rad.to_degrees()),
+        max_abs_rates_dps: attitude.map(|_| max.abs_rates_radps.map(f64::to_degrees)),
+        steps: f.steps,
+    };
+    RunOutput { summary, trajectory }
+}

@@ -1,0 +1,207 @@
+//! 6-DOF rigid-body dynamics with variable mass properties.
+//!
+//! A general rigid body after NASA RP-1207 (Duke, Antoniewicz and Krambeer 1988, §2): no
+//! symmetry assumption, the full inertia tensor with its products of inertia, forces and
+//! moments about the centre of mass with aerodynamic moments given about a moment reference
+//! point that may differ from it. Attitude is a unit quaternion (seed 003, Sahbon and Welcer
+//! 2024, eq. 5), renormalised after every step; Euler 3-2-1 angles appear only at input and
+//! output. Translational motion is integrated in the inertial frame of the run's Earth, so the
+//! rotating-Earth terms (Coriolis, centripetal) are exact (for the flat Earth the frame is NED
+//! at the launch point and there are none).
+//!
+//! State (N = 14): r_i (m), v_i (m/s) of the centre of mass in the inertial frame; q the
+//! quaternion of c_b_i (inertial to body, scalar first, [`crate::math`]); w_b the angular
+//! velocity of the body relative to inertial space in body axes (rad/s); the distance flown
+//! through the air (m). Body axes: x forward, y right, z down.
+//!
+//! ```text
+//! d r_i / dt = v_i
+//! d v_i / dt = c_i_b F_b / m + g_i(r_i)
+//! d q / dt   = 1/2 q (x) (0, w_b)
+//! I d w_b / dt = M_cg - w_b x (I w_b) - dI/dt w_b
+//! F_b  = F_aero + T u_T
+//! M_cg = M_aero,mrp + (r_mrp - r_cg) x F_aero + (r_T - r_cg) x T u_T
+//! ```
+//!
+//! The -dI/dt w term is that of the variable-mass 6-DOF block of MATLAB's Aerospace Blockset
+//! (the model seed 003 used, "Custom Variable Mass 6DOF (Quaternion)"); the jet-damping and
+//! CG-motion momentum terms are neglected, as there. Thrust misalignment is the unit vector
+//! u_T (pitch and yaw misalignment angles) and the offset r_T (the point of application).
+//! Mass, CG and inertia are interpolated linearly between full and empty in the delivered
+//! impulse fraction f(t) (so dI/dt = (I_empty - I_full) df/dt, df/dt = T / total impulse).
+//!
+//! The air-relative velocity (Earth-relative velocity minus the wind, rotated to body axes)
+//! and the body rates relative to the air (w_b minus the Earth's rotation, minus the angular
+//! gust components of the turbulence when its model has them, rotated from the turbulence
+//! axes to body axes) feed the aerodynamic model ([`crate::aero`]).
+//!
+//! On the launch rail the body is fixed to the Earth in attitude (its angular velocity is
+//! the Earth's and stays so) and its centre of mass moves along the rail
+//! ([`super::flight::rail_constrained`]).
+
+use super::flight::{Dynamics, Obs, Phase, air_motion, kin, rail_constrained, rail_dir_i};
+use super::{MassProperties, RunInputs, SimFailure};
+use crate::aero::{AirData, incidence};
+use crate::earth::Local;
+use crate::math::{
+    Mat3, Vec3, add, cross, inverse, mul, mul_t_vec, mul_vec, norm, quat, scale, sub, transpose,
+};
+use crate::wind::realisation::Realisation;
+
+/// State size: position, velocity, quaternion, body rates, air distance.
+pub const N: usize = 14;
+
+/// The rigid-body model of one run.
+pub struct RigidBody {
+    turbulence: Option<Realisation>,
+    props: MassProperties,
+}
+
+impl RigidBody {
+    /// The model of a run; fails if the vehicle has no mass properties.
+    pub fn new(inp: &RunInputs, turbulence: Option<Realisation>) -> Result<Self, SimFailure> {
+        let props = inp.vehicle.mass_properties.clone().ok_or_else(|| SimFailure {
+            message: "the rigid-body model needs vehicle.mass_properties".into(),
+        })?;
+        Ok(RigidBody { turbulence, props })
+    }
+}
+
+fn lerp3(a: Vec3, b: Vec3, f: f64) -> Vec3 {
+    [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2])]
+}
+
+fn lerp_m(a: &Mat3, b: &Mat3, f: f64) -> Mat3 {
+    std::array::from_fn(|i| lerp3(a[i], b[i], f))
+}
+
+/// Attitude of c_b_i relative to the local NED axes of `local`: c_b_ned = c_b_i c_i_ned.
+fn c_b_ned(c_b_i: &Mat3, local: &Local) -> Mat3 {
+    mul(c_b_i, &transpose(&local.c_ned_i))
+}
+
+impl Dynamics<N> for RigidBody {
+    fn initial_state(&self, inp: &RunInputs) -> [f64; N] {
+        let l = &inp.launch;
+        let (r, v) = inp.earth.initial_state([0.0; 3], l.vel_ned_mps);
+        let local = inp.earth.locate(0.0, r);
+        let [yaw, pitch, roll] = l.attitude_rad;
+        let c_b_ned0 = quat::dcm(&quat::from_euler321(yaw, pitch, roll));
+        let c_b_i = mul(&c_b_ned0, &local.c_ned_i);
+        let q = quat::from_dcm(&c_b_i);
+        let earth_b = mul_vec(&c_b_i, inp.earth.omega_i());
+        let w = if l.rail_length_m > 0.0 {
+            earth_b
+        } else if l.body_rates_inertial {
+            l.body_rates_radps
+        } else {
+            add(l.body_rates_radps, earth_b)
+        };
+        [r[0], r[1], r[2], v[0], v[1], v[2], q[0], q[1], q[2], q[3], w[0], w[1], w[2], 0.0]
+    }
+
+    fn eval(&mut self, inp: &RunInputs, phase: &Phase, t: f64, y: &[f64; N]) -> ([f64; N], Obs) {
+        let r = [y[0], y[1], y[2]];
+        let v = [y[3], y[4], y[5]];
+        let q = [y[6], y[7], y[8], y[9]];
+        let w = [y[10], y[11], y[12]];
+        let k = kin(&inp.earth, t, y);
+        let air = inp.atmosphere.at(k.local.alt_m);
+        let (wind_ned, gust_rates_ned) = air_motion(inp, self.turbulence.as_mut(), phase, t, &k, y[13]);
+        let c_b_i = quat::dcm(&q);
+        let c_bn = c_b_ned(&c_b_i, &k.local);
+        let v_air_b = mul_vec(&c_bn, sub(k.vel_ned_mps, wind_ned));
+        let mut rate_air_b = sub(w, mul_vec(&c_b_i, inp.earth.omega_i()));
+        if let Some(g) = gust_rates_ned {
+            rate_air_b = sub(rate_air_b, mul_vec(&c_bn, g));
+        }
+        let air_data = AirData {
+            vel_air_body_mps: v_air_b,
+            rate_air_body_radps: rate_air_b,
+            rho_kgpm3: air.density_kgpm3,
+            speed_of_sound_mps: air.speed_of_sound_mps,
+        };
+        let inc = incidence(&air_data);
+        let veh = &inp.vehicle;
+        let loads = veh.aero.loads(&air_data, &inc, &veh.aero.controls_at(t));
+
+        // Mass properties at the burned fraction.
+        let (frac, frac_rate, thrust_n) = match (&veh.motor, phase.burning) {
+            (Some(m), true) => (m.impulse_fraction(t), m.impulse_fraction_rate(t), m.thrust_at(t)),
+            (Some(_), false) => (veh.burned_fraction(f64::INFINITY), 0.0, 0.0),
+            (None, _) => (0.0, 0.0, 0.0),
+        };
+        let mass_kg = veh.dry_mass_kg + veh.propellant_mass_kg * (1.0 - frac);
+        let p = &self.props;
+        let cg = lerp3(p.cg_full_m, p.cg_empty_m, frac);
+        let inertia = lerp_m(&p.inertia_full_kgm2, &p.inertia_empty_kgm2, frac);
+
+        let mut f_b = loads.force_body_n;
+        let mut m_cg = add(loads.moment_body_nm, cross(sub(p.moment_reference_m, cg), loads.force_body_n));
+        if let Some(m) = veh.motor.as_ref().filter(|_| thrust_n != 0.0) {
+            let t_b = scale(m.dir_body, thrust_n);
+            f_b = add(f_b, t_b);
+            m_cg = add(m_cg, cross(sub(m.position_body_m, cg), t_b));
+        }
+        let g = inp.earth.gravity_i(&k.local, r);
+        let mut a = add(scale(mul_t_vec(&c_b_i, f_b), 1.0 / mass_kg), g);
+        let w_dot = if phase.on_rail {
+            a = rail_constrained(&inp.earth, r, v, a, rail_dir_i(inp, &k.local));
+            [0.0; 3]
+        } else {
+            let iw = mul_vec(&inertia, w);
+            let mut rhs = sub(m_cg, cross(w, iw));
+            if frac_rate != 0.0 {
+                let d = sub_m(&p.inertia_empty_kgm2, &p.inertia_full_kgm2);
+                let i_dot: Mat3 = std::array::from_fn(|i| scale(d[i], frac_rate));
+                rhs = sub(rhs, mul_vec(&i_dot, w));
+            }
+            match inverse(&inertia) {
+                Some(inv) => mul_vec(&inv, rhs),
+                None => [f64::NAN; 3],
+            }
+        };
+        let q_dot = quat::derivative(&q, w);
+        let obs = Obs {
+            mach: inc.mach,
+            qbar_pa: inc.qbar_pa,
+            airspeed_mps: inc.airspeed_mps,
+            mass_kg,
+            accel_mps2: norm(sub(a, g)),
+            thrust_n: thrust_n + loads.thrust_n,
+            incidence_rad: Some([inc.alpha_rad, inc.beta_rad, inc.total_alpha_rad]),
+        };
+        let d = [
+            v[0],
+            v[1],
+            v[2],
+            a[0],
+            a[1],
+            a[2],
+            q_dot[0],
+            q_dot[1],
+            q_dot[2],
+            q_dot[3],
+            w_dot[0],
+            w_dot[1],
+            w_dot[2],
+            inc.airspeed_mps,
+        ];
+        (d, obs)
+    }
+
+    fn project(y: &mut [f64; N]) {
+        let q = quat::normalized(&[y[6], y[7], y[8], y[9]]);
+        y[6..10].copy_from_slice(&q);
+    }
+
+    fn attitude(&self, local: &Local, y: &[f64; N]) -> Option<([f64; 3], Vec3)> {
+        let c_b_i = quat::dcm(&[y[6], y[7], y[8], y[9]]);
+        let (yaw, pitch, roll) = quat::euler321_of_dcm(&c_b_ned(&c_b_i, local));
+        Some(([yaw, pitch, roll], [y[10], y[11], y[12]]))
+    }
+}
+
+fn sub_m(a: &Mat3, b: &Mat3) -> Mat3 {
+    std::array::from_fn(|i| sub(a[i], b[i]))
+}
