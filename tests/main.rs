@@ -8,5 +8,6 @@ mod cli;
 mod interop;
 mod nesc;
 mod resume;
+mod six_dof;
 mod verification;
 mod wind;

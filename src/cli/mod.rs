@@ -305,7 +305,13 @@ fn describe(plan: &Plan) -> String {
     let s = plan.spec();
     let mut o = String::new();
     let vehicle = s.vehicle.as_ref().map_or("?", |v| v.name.as_str());
-    o += &format!("campaign {} (model point_mass, vehicle {vehicle})\n", s.name);
+    let model =
+        serde_json::to_value(s.model).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
+    let earth = serde_json::to_value(s.earth.model)
+        .ok()
+        .and_then(|v| v.as_str().map(String::from))
+        .unwrap_or_default();
+    o += &format!("campaign {} (model {model}, vehicle {vehicle}, {earth} Earth)\n", s.name);
     o += &format!(
         "  {} samples x {} grid cells x {} wind scenarios = {} runs, in {} chunks of up to {}\n",
         plan.n_samples(),
@@ -327,6 +333,21 @@ fn describe(plan: &Plan) -> String {
         let apply =
             serde_json::to_value(d.apply).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
         o += &format!("  dispersion: {} ({apply})\n", d.param);
+    }
+    if s.trim.is_some()
+        && let Ok(Some(t)) = plan.run(0).inputs.map(|i| i.trim)
+    {
+        o += &format!(
+            "  trim of run 0: alpha {:.4} deg, elevator {:.4} deg ({:.5} rad), throttle {:.4}, pitch {:.4} deg \
+                 ({} Newton iterations, residual {:.1e})\n",
+            t.alpha_rad.to_degrees(),
+            t.elevator_rad.to_degrees(),
+            t.elevator_rad,
+            t.throttle,
+            t.pitch_rad.to_degrees(),
+            t.iterations,
+            t.residual
+        );
     }
     o += &format!("  seed {}, spec hash {}\n", s.seed, &spec_hash(s)[..16]);
     match &s.output.trajectories {

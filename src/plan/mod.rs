@@ -224,6 +224,7 @@ impl Plan {
                 wind: w.clone(),
                 integrator: spec.integrator.clone(),
                 termination: spec.termination.clone(),
+                trim: spec.trim.clone(),
             };
             let doc = serde_json::to_value(&doc)
                 .map_err(|e| PlanError { path: "".into(), message: e.to_string() })?;

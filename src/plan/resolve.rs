@@ -137,6 +137,26 @@ pub fn resolve(doc: &RunDoc, trajectory_every_s: Option<f64>) -> Result<RunInput
         trajectory_every_s,
         seed: 0,
         run_index: 0,
+        trim: None,
+    })
+    .and_then(|inputs| match &doc.trim {
+        None => Ok(inputs),
+        Some(t) => {
+            let target = crate::sim::trim::TrimTarget {
+                airspeed_mps: positive("trim.airspeed_mps", t.airspeed_mps)?,
+                flight_path_rad: check(
+                    "trim.flight_path_deg",
+                    t.flight_path_deg,
+                    t.flight_path_deg.abs() < 60.0,
+                    "in (-60, 60)",
+                )?
+                .to_radians(),
+            };
+            let (trim, mut out) = crate::sim::trim::trim_straight(&inputs, &target)
+                .map_err(|e| Invalid { path: "trim".into(), message: e.to_string() })?;
+            out.trim = Some(trim);
+            Ok(out)
+        }
     })
 }
 

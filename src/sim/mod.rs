@@ -217,6 +217,8 @@ pub struct RunInputs {
     pub seed: u64,
     /// Run index, for the run's random streams.
     pub run_index: u64,
+    /// The trim the run starts from, if it was trimmed.
+    pub trim: Option<trim::Trim>,
 }
 
 /// Why a run ended.

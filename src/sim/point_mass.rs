@@ -143,6 +143,7 @@ mod tests {
             trajectory_every_s: Some(1.0),
             seed: 0,
             run_index: 0,
+            trim: None,
         }
     }
 

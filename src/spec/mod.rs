@@ -109,6 +109,9 @@ pub struct CampaignSpec {
     /// Termination events.
     #[serde(default)]
     pub termination: TerminationSpec,
+    /// Trim every run in steady straight flight before it starts (6-DOF aircraft).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trim: Option<TrimSpec>,
     /// What to write.
     #[serde(default)]
     pub output: OutputSpec,
@@ -799,6 +802,20 @@ pub enum IntegratorMethod {
     Dopri5,
 }
 
+/// Steady straight flight to trim for: the angle of attack, elevator and throttle are solved
+/// so that the vehicle flies straight at `airspeed_mps` and `flight_path_deg` in still air,
+/// wings level, heading along `launch.azimuth_deg`. The solution replaces the launch velocity
+/// and attitude and fixes the elevator and throttle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrimSpec {
+    /// Airspeed.
+    pub airspeed_mps: f64,
+    /// Flight-path angle, positive climbing.
+    #[serde(default)]
+    pub flight_path_deg: f64,
+}
+
 /// Termination events. Ground impact always ends a run.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -871,6 +888,9 @@ pub struct RunDoc {
     pub integrator: IntegratorSpec,
     /// Termination events.
     pub termination: TerminationSpec,
+    /// Trim.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trim: Option<TrimSpec>,
 }
 
 fn yaml_error(origin: &str, e: serde_saphyr::Error) -> SpecError {
