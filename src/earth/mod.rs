@@ -194,8 +194,9 @@ pub struct Earth {
     c_ned0_ecef: Mat3,
     /// Flat-Earth tangent-plane mapping: meridian radius of curvature plus alt0, m.
     r_meridian_m: f64,
-    /// Flat-Earth tangent-plane mapping: normal radius of curvature plus alt0, m.
-    r_normal_m: f64,
+    /// Flat-Earth tangent-plane mapping: normal radius of curvature plus alt0, times
+    /// cos(lat0), m.
+    r_normal_cos_m: f64,
 }
 
 impl Earth {
@@ -218,7 +219,7 @@ impl Earth {
             r0_ecef_m: geodetic_to_ecef(a_m, f, lat_rad, lon_rad, alt_m),
             c_ned0_ecef: c_ned_ecef(lat_rad, lon_rad),
             r_meridian_m: WGS84_A_M * (1.0 - WGS84_E2) / den.powf(1.5) + alt_m,
-            r_normal_m: WGS84_A_M / den.sqrt() + alt_m,
+            r_normal_cos_m: (WGS84_A_M / den.sqrt() + alt_m) * lat_rad.cos(),
         }
     }
 
@@ -276,7 +277,7 @@ impl Earth {
             EarthModel::Flat { .. } => {
                 return Local {
                     lat_rad: self.lat0_rad + r_i[0] / self.r_meridian_m,
-                    lon_rad: wrap_pi(self.lon0_rad + r_i[1] / (self.r_normal_m * self.lat0_rad.cos())),
+                    lon_rad: wrap_pi(self.lon0_rad + r_i[1] / self.r_normal_cos_m),
                     alt_m: self.alt0_m - r_i[2],
                     c_ned_i: IDENTITY,
                     pos_ned0_m: r_i,

@@ -32,7 +32,7 @@ use super::{EndEvent, RunInputs, RunOutput, SimFailure, Summary, TrajectoryPoint
 use crate::earth::{Earth, Local};
 use crate::math::{Vec3, add, cross, dot, mul_t_vec, norm, scale, sub};
 use crate::wind::flight_path_axes;
-use crate::wind::realisation::{Realisation, TurbulenceConfig, axes_heading_pitch};
+use crate::wind::realisation::{Realisation, TurbulenceConfig, axes_sin_cos};
 use crate::wind::turbulence::TurbulenceSample;
 
 /// Phase flags that select the force model of a step.
@@ -127,10 +127,10 @@ pub fn air_motion(
     let mut rates = None;
     if let Some(turb) = turbulence {
         let s = turb.at(t, norm(v_rel), agl_m);
-        let (h, pitch) = axes_heading_pitch(agl_m, steady, v_rel);
-        w = add(w, rotate_to_ned([s.u_mps, s.v_mps, s.w_mps], h, pitch));
+        let axes = axes_sin_cos(agl_m, steady, v_rel);
+        w = add(w, rotate_to_ned([s.u_mps, s.v_mps, s.w_mps], axes));
         if has_rates(&s) {
-            rates = Some(rotate_to_ned([s.p_rps, s.q_rps, s.r_rps], h, pitch));
+            rates = Some(rotate_to_ned([s.p_rps, s.q_rps, s.r_rps], axes));
         }
     }
     (w, rates)
@@ -140,11 +140,9 @@ fn has_rates(s: &TurbulenceSample) -> bool {
     s.p_rps != 0.0 || s.q_rps != 0.0 || s.r_rps != 0.0
 }
 
-/// Components in axes of heading `h` and pitch `p` (x along the heading, pitched up by p;
-/// y horizontal to the right) rotated to NED.
-fn rotate_to_ned(v: Vec3, h: f64, p: f64) -> Vec3 {
-    let (sh, ch) = h.sin_cos();
-    let (sp, cp) = p.sin_cos();
+/// Components in axes of heading h and pitch p, given as [sin h, cos h, sin p, cos p] (x along
+/// the heading, pitched up by p; y horizontal to the right), rotated to NED.
+fn rotate_to_ned(v: Vec3, [sh, ch, sp, cp]: [f64; 4]) -> Vec3 {
     let [u, vv, w] = v;
     [u * cp * ch - vv * sh + w * sp * ch, u * cp * sh + vv * ch + w * sp * sh, -u * sp + w * cp]
 }
@@ -227,8 +225,7 @@ impl<M: Dynamics<N>, const N: usize> Flight<'_, M, N> {
         }
     }
 
-    fn update(&mut self, t: f64, y: &[f64; N], obs: &Obs) {
-        let k = kin(&self.inp.earth, t, y);
+    fn update(&mut self, t: f64, y: &[f64; N], k: &Kin, obs: &Obs) {
         let m = &mut self.max;
         m.speed_mps = m.speed_mps.max(norm(k.vel_ned_mps));
         m.mach = m.mach.max(obs.mach);
@@ -240,7 +237,7 @@ impl<M: Dynamics<N>, const N: usize> Flight<'_, M, N> {
         if k.local.alt_m > m.alt_m {
             m.alt_m = k.local.alt_m;
             m.alt_t_s = t;
-            m.alt_downrange_m = downrange(self.inp, &k);
+            m.alt_downrange_m = downrange(self.inp, k);
         }
         if let Some(inc) = obs.incidence_rad.filter(|_| !self.phase.on_rail) {
             m.alpha_total_rad = m.alpha_total_rad.max(inc[2]);
@@ -359,7 +356,8 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
         let k = kin(&inp.earth, t, &y);
         f.samples = Some((every_s, 1, vec![f.point(t, &y, &k, &obs0)]));
     }
-    f.update(t, &y, &obs0);
+    let mut k0 = kin(&inp.earth, t, &y);
+    f.update(t, &y, &k0, &obs0);
     f.qbar_hist[1] = (0.0, obs0.qbar_pa);
     let mut apogee_seen = false;
     let mut prev_span: Option<Span<N>> = None;
@@ -376,8 +374,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
             return Err(SimFailure {
                 message: format!(
                     "no termination event within max_time_s = {} s (altitude {:.1} m at the end)",
-                    inp.max_time_s,
-                    alt_of(t, &y)
+                    inp.max_time_s, k0.local.alt_m
                 ),
             });
         }
@@ -404,7 +401,8 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
         }
 
         // Rail exit restarts the integration from the exact exit point with free-flight forces.
-        if f.phase.on_rail && rail_s(t1, &y1) >= 0.0 {
+        let k1 = kin(earth, t1, &y1);
+        if f.phase.on_rail && dot(k1.local.pos_ned0_m, l.dir_ned) - l.rail_length_m >= 0.0 {
             let te = span.locate(rail_s);
             let mut ye = span.state_at(te);
             M::project(&mut ye);
@@ -412,8 +410,9 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
             f.rail_exit = Some((te, norm(kin(earth, te, &ye).vel_ned_mps)));
             f.phase.on_rail = false;
             let (fe, obse) = f.model.eval(inp, &f.phase, te, &ye);
-            f.update(te, &ye, &obse);
-            (t, y, f0) = (te, ye, fe);
+            let ke = kin(earth, te, &ye);
+            f.update(te, &ye, &ke, &obse);
+            (t, y, f0, k0) = (te, ye, fe, ke);
             prev_span = None;
             continue;
         }
@@ -423,7 +422,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
         let mut gust_started = false;
         for (i, alt) in inp.wind.gust_start_alt_m.iter().enumerate() {
             if let Some(a) = alt.filter(|_| f.phase.gust_origin_m[i].is_nan()) {
-                let (g0, g1) = (alt_of(t, &y) - a, alt_of(t1, &y1) - a);
+                let (g0, g1) = (k0.local.alt_m - a, k1.local.alt_m - a);
                 if g0 != 0.0 && (g1 == 0.0 || g0.signum() != g1.signum()) {
                     let te = span.locate(|tt, s| alt_of(tt, s) - a);
                     f.phase.gust_origin_m[i] = span.state_at(te)[N - 1];
@@ -432,7 +431,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
             }
         }
 
-        if !apogee_seen && vd_of(t, &y) < 0.0 && vd_of(t1, &y1) >= 0.0 {
+        if !apogee_seen && k0.vel_ned_mps[2] < 0.0 && k1.vel_ned_mps[2] >= 0.0 {
             apogee_seen = true;
             let ta = span.locate(vd_of);
             let mut ya = span.state_at(ta);
@@ -448,7 +447,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
             }
         }
 
-        if alt_of(t, &y) > ground && alt_of(t1, &y1) <= ground {
+        if k0.local.alt_m > ground && k1.local.alt_m <= ground {
             let te = span.locate(|tt, s| alt_of(tt, s) - ground);
             let mut ye = span.state_at(te);
             M::project(&mut ye);
@@ -456,9 +455,9 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
         }
 
         f.sample(&span, t1);
-        f.update(t1, &y1, &obs1);
+        f.update(t1, &y1, &k1, &obs1);
         f.track_qbar(&span, prev_span.as_ref(), t1, obs1.qbar_pa);
-        (t, y, f0) = (t1, y1, f1);
+        (t, y, f0, k0) = (t1, y1, f1, k1);
         prev_span = Some(span);
         if gust_started {
             f0 = f.model.eval(inp, &f.phase, t, &y).0;
@@ -496,8 +495,8 @@ fn finish<M: Dynamics<N>, const N: usize>(
     let inp = f.inp;
     let (end_event, te, ye) = end;
     let (_, obs) = f.model.eval(inp, &f.phase, te, ye);
-    f.update(te, ye, &obs);
     let ke = kin(&inp.earth, te, ye);
+    f.update(te, ye, &ke, &obs);
     f.sample(span, te);
     let end_point = f.point(te, ye, &ke, &obs);
     let trajectory = match f.samples.take() {

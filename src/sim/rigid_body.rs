@@ -55,6 +55,9 @@ pub const N: usize = 14;
 pub struct RigidBody {
     turbulence: Option<Realisation>,
     props: MassProperties,
+    /// Inverses of the full and empty inertia tensors (None if singular).
+    inv_full: Option<Mat3>,
+    inv_empty: Option<Mat3>,
 }
 
 impl RigidBody {
@@ -63,7 +66,8 @@ impl RigidBody {
         let props = inp.vehicle.mass_properties.clone().ok_or_else(|| SimFailure {
             message: "the rigid-body model needs vehicle.mass_properties".into(),
         })?;
-        Ok(RigidBody { turbulence, props })
+        let (inv_full, inv_empty) = (inverse(&props.inertia_full_kgm2), inverse(&props.inertia_empty_kgm2));
+        Ok(RigidBody { turbulence, props, inv_full, inv_empty })
     }
 }
 
@@ -156,10 +160,12 @@ impl Dynamics<N> for RigidBody {
                 let i_dot: Mat3 = std::array::from_fn(|i| scale(d[i], frac_rate));
                 rhs = sub(rhs, mul_vec(&i_dot, w));
             }
-            match inverse(&inertia) {
-                Some(inv) => mul_vec(&inv, rhs),
-                None => [f64::NAN; 3],
-            }
+            let inv = match frac {
+                0.0 => self.inv_full,
+                1.0 => self.inv_empty,
+                _ => inverse(&inertia),
+            };
+            inv.map_or([f64::NAN; 3], |inv| mul_vec(&inv, rhs))
         };
         let q_dot = quat::derivative(&q, w);
         let obs = Obs {

@@ -114,15 +114,32 @@ impl Realisation {
 /// the steady wind and the velocity relative to it (both NED, m/s).
 #[must_use]
 pub fn axes_heading_pitch(agl_m: f64, steady_ned_mps: [f64; 3], v_rel_ned_mps: [f64; 3]) -> (f64, f64) {
-    let wh = steady_ned_mps[0].hypot(steady_ned_mps[1]);
+    let [sh, ch, sp, cp] = axes_sin_cos(agl_m, steady_ned_mps, v_rel_ned_mps);
+    (sh.atan2(ch), sp.atan2(cp))
+}
+
+/// The same axes as [`axes_heading_pitch`] as (sin heading, cos heading, sin pitch, cos
+/// pitch), without trigonometric functions (the rigid body's inner loop). A zero horizontal
+/// direction takes north.
+#[must_use]
+pub fn axes_sin_cos(agl_m: f64, steady_ned_mps: [f64; 3], v_rel_ned_mps: [f64; 3]) -> [f64; 4] {
+    let unit = |x: f64, y: f64| {
+        let h = (x * x + y * y).sqrt();
+        if h > 0.0 { (y / h, x / h, h) } else { (0.0, 1.0, 0.0) }
+    };
+    let wh = (steady_ned_mps[0] * steady_ned_mps[0] + steady_ned_mps[1] * steady_ned_mps[1]).sqrt();
     if agl_m < LOW_ALTITUDE_AGL_M {
-        if wh > 0.1 {
-            return (steady_ned_mps[1].atan2(steady_ned_mps[0]), 0.0);
-        }
-        return (v_rel_ned_mps[1].atan2(v_rel_ned_mps[0]), 0.0);
+        let (sh, ch, _) = if wh > 0.1 {
+            unit(steady_ned_mps[0], steady_ned_mps[1])
+        } else {
+            unit(v_rel_ned_mps[0], v_rel_ned_mps[1])
+        };
+        return [sh, ch, 0.0, 1.0];
     }
-    let vh = v_rel_ned_mps[0].hypot(v_rel_ned_mps[1]);
-    (v_rel_ned_mps[1].atan2(v_rel_ned_mps[0]), (-v_rel_ned_mps[2]).atan2(vh))
+    let (sh, ch, vh) = unit(v_rel_ned_mps[0], v_rel_ned_mps[1]);
+    let n = (vh * vh + v_rel_ned_mps[2] * v_rel_ned_mps[2]).sqrt();
+    let (sp, cp) = if n > 0.0 { (-v_rel_ned_mps[2] / n, vh / n) } else { (0.0, 1.0) };
+    [sh, ch, sp, cp]
 }
 
 /// The turbulence velocity of `sample` in NED (m/s) at height `agl_m`.

@@ -698,8 +698,17 @@ fn taylor(n: usize, a: &Matrix, b: &Vector, h: f64) -> (Matrix, Matrix) {
             }
         }
         s = next;
+        // The terms fall factorially: stop once the last ones no longer change the sums in
+        // double precision (for the usual V h / L of 1e-3 .. 1e-1 that is after 5 to 9 terms).
+        if norm_max(n, &term) <= 1e-18 * norm_max(n, &phi) && norm_max(n, &s) <= 1e-18 * norm_max(n, &q) {
+            break;
+        }
     }
     (phi, q)
+}
+
+fn norm_max(n: usize, m: &Matrix) -> f64 {
+    m.iter().take(n).flat_map(|row| row.iter().take(n)).fold(0.0, |a, v| a.max(v.abs()))
 }
 
 /// Stationary covariance of dz/dξ = A z + B ε (A stable), and a step beyond which Φ is
@@ -990,6 +999,15 @@ impl Rate {
     }
 }
 
+/// Rounds a positive step length (in scale lengths) or length ratio to the nearest point of
+/// a logarithmic grid of 1024 points per octave (spacing 0.068 %), so that the cached
+/// discretisation of a filter is reused while the airspeed and the scale length drift slowly.
+/// The realised field is then that of a step up to 0.034 % longer or shorter than the exact
+/// one: far below the uncertainty of the turbulence models, and deterministic.
+fn quantise(x: f64) -> f64 {
+    if x > 0.0 && x.is_finite() { ((x.log2() * 1024.0).round() / 1024.0).exp2() } else { x }
+}
+
 /// Cached discretisation of a channel.
 #[derive(Debug, Clone)]
 struct ChannelStep {
@@ -1047,6 +1065,8 @@ impl Channel {
             *x = normal(rng);
         }
         let own = if self.extra { normal(rng) } else { 0.0 };
+        let r = quantise(r);
+        let rho = quantise(rho);
         let r_bits = r.min(self.shape.r_cap).to_bits();
         if self.cache.as_ref().is_none_or(|c| c.r_bits != r_bits) {
             let (phi, l) = self.shape.discretise(r);
