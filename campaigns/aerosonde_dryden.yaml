@@ -16,7 +16,8 @@ vehicle_file: vehicles/aerosonde.yaml
 launch:
   lat_deg: 39.78          # Wright-Patterson AFB, the seed's home
   lon_deg: -84.05
-  alt_m: 1000.0
+  alt_m: 1000.0           # the seed's altitude, taken above the ground
+  ground_alt_m: 0.0
   speed_mps: 33.86        # replaced by the trim
   elevation_deg: 0.0
   azimuth_deg: 0.0

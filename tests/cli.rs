@@ -237,4 +237,9 @@ fn summarize_reports_groups_failures_and_requirements() {
     let b = read_dataset_file(&t.path().join("s/summary.parquet"));
     assert_eq!(str_column(&b, "metric").len(), 4);
     assert!(f64_column(&b, "p99").iter().all(|v| v.is_some()));
+    // The default metrics: those with no value in a group (the point mass has no attitude)
+    // are left out rather than failing the summary.
+    let out = sortie_ok(t.path(), &["summarize", "s", "--resamples", "20", "--out", "all.json"]);
+    let s = text(&out);
+    assert!(s.contains("max_qbar_pa") && !s.contains("max_abs_p_dps"), "{s}");
 }

@@ -44,8 +44,9 @@ impl RunRecord {
 /// Unit of a column from its name's suffix, for field metadata.
 #[must_use]
 pub fn unit_of(column: &str) -> Option<&'static str> {
-    const SUFFIXES: [(&str, &str); 12] = [
+    const SUFFIXES: [(&str, &str); 13] = [
         ("_rps", "rad/s"),
+        ("_dps", "deg/s"),
         ("_mps2", "m/s^2"),
         ("_m2", "m^2"),
         ("_k", "K"),

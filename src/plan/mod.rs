@@ -241,7 +241,7 @@ impl Plan {
                 return err(
                     at,
                     format!(
-                        "`{text}` names no number of the run document (vehicle.*, launch.*, wind.*, atmosphere.*, earth.*, \
+                        "`{text}` names no number of the run document (vehicle.*, launch.*, wind.*, atmosphere.*, earth.*, trim.*, \
                          gravity.*, integrator.*, termination.*); an optional value must be given a nominal value first"
                     ),
                 );

@@ -86,7 +86,7 @@ pub fn resolve(doc: &RunDoc, trajectory_every_s: Option<f64>) -> Result<RunInput
         "> -180 K (temperature must stay positive)",
     )?;
     let atmosphere = resolve_atmosphere(doc, dt)?;
-    let (gusts, gust_start_alt_m) = resolve_gusts(&doc.wind.gusts, launch.alt_m)?;
+    let (gusts, gust_start_alt_m) = resolve_gusts(&doc.wind.gusts, launch.ground_alt_m)?;
     let wind = WindField {
         mean: resolve_wind(&doc.wind)?,
         downburst: doc.wind.downburst.as_ref().map(resolve_downburst).transpose()?,
@@ -120,7 +120,7 @@ pub fn resolve(doc: &RunDoc, trajectory_every_s: Option<f64>) -> Result<RunInput
         Some(v) => {
             check("termination.ground_alt_m", v, v <= launch.alt_m, "<= launch.alt_m (the site is below it)")?
         }
-        None => launch.alt_m,
+        None => launch.ground_alt_m,
     };
     let time_s = t.time_s.map(|v| positive("termination.time_s", v)).transpose()?;
     Ok(RunInputs {
@@ -426,6 +426,16 @@ fn resolve_launch(doc: &RunDoc, model: ModelKind) -> Result<Launch, Invalid> {
     let alt_m =
         check("launch.alt_m", l.alt_m, l.alt_m > -1_000.0 && l.alt_m < 86_000.0, "in (-1000, 86000)")?;
     let rail_length_m = non_negative("launch.rail_length_m", l.rail_length_m)?;
+    let ground_alt_m = match l.ground_alt_m {
+        Some(g) => check("launch.ground_alt_m", g, g <= alt_m && g > -1_000.0, "in (-1000, launch.alt_m]")?,
+        None => alt_m,
+    };
+    if rail_length_m > 0.0 && ground_alt_m != alt_m {
+        return bad(
+            "launch.rail_length_m",
+            "a rail stands on the ground: launch.ground_alt_m must equal alt_m",
+        );
+    }
     let (vel_ned_mps, dir_ned, azimuth_rad) = match (
         l.speed_mps,
         l.elevation_deg,
@@ -484,6 +494,7 @@ fn resolve_launch(doc: &RunDoc, model: ModelKind) -> Result<Launch, Invalid> {
         lat_rad: lat.to_radians(),
         lon_rad: lon.to_radians(),
         alt_m,
+        ground_alt_m,
         vel_ned_mps,
         dir_ned,
         azimuth_rad,

@@ -109,7 +109,7 @@ pub fn air_motion(
     k: &Kin,
     air_distance_m: f64,
 ) -> (Vec3, Option<Vec3>) {
-    let agl_m = k.local.alt_m - inp.launch.alt_m;
+    let agl_m = k.local.alt_m - inp.launch.ground_alt_m;
     let p = k.local.pos_ned0_m;
     // Steady wind, then the gusts and the turbulence, whose axes follow the velocity relative
     // to the steady wind.

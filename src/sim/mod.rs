@@ -159,8 +159,10 @@ pub struct Launch {
     pub lat_rad: f64,
     /// Site longitude, rad.
     pub lon_rad: f64,
-    /// Site altitude above mean sea level, m.
+    /// Start altitude above mean sea level, m.
     pub alt_m: f64,
+    /// Ground altitude under the start point (the reference of heights above ground), m.
+    pub ground_alt_m: f64,
     /// Initial velocity over the ground, NED, m/s.
     pub vel_ned_mps: [f64; 3],
     /// Unit launch direction (the rail), NED.

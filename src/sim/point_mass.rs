@@ -120,6 +120,7 @@ mod tests {
                 lat_rad: 0.5,
                 lon_rad: 0.2,
                 alt_m: 0.0,
+                ground_alt_m: 0.0,
                 vel_ned_mps: [speed * dir[0], speed * dir[1], speed * dir[2]],
                 dir_ned: dir,
                 azimuth_rad: a,

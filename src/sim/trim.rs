@@ -7,8 +7,8 @@
 //! satisfied by symmetry with the other controls at their given values). The pitch attitude
 //! is theta = alpha + gamma and the heading is the launch azimuth.
 //!
-//! Method: Newton's method on the three residuals (in units of g, g and rad/s^2, the last
-//! scaled by the reference chord over the airspeed), with the Jacobian by central differences
+//! Method: Newton's method on the three residuals (du/dt and dw/dt in m/s², dq/dt in
+//! rad/s², i.e. the pitch acceleration times a 1 m lever arm), with the Jacobian by central differences
 //! and a backtracking line search on the residual norm (a damped Newton method, Dennis and
 //! Schnabel 1983, §6.3). It fails with a message when the iteration does not converge or the
 //! solution leaves the admissible region (|alpha| < 30 deg, |elevator| < 45 deg, throttle in
@@ -78,7 +78,9 @@ fn with_controls(inp: &RunInputs, elevator: f64, throttle: f64) -> RunInputs {
     out
 }
 
-/// Residuals (du/dt, dw/dt in m/s², c/V dq/dt in 1/s... scaled to m/s²-like magnitudes).
+/// Residuals (du/dt, dw/dt in m/s², dq/dt in rad/s²) of straight flight at `x` = (alpha,
+/// elevator, throttle). Control schedules are replaced by the fixed trim values, and a
+/// rocket motor, if any, is not burning.
 fn residual(inp: &RunInputs, target: &TrimTarget, x: [f64; 3]) -> Result<[f64; 3], TrimError> {
     let mut trial = with_controls(inp, x[1], x[2]);
     set_state(&mut trial, target, x[0]);

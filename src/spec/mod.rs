@@ -268,8 +268,14 @@ pub struct LaunchSpec {
     pub lat_deg: f64,
     /// Longitude of the site.
     pub lon_deg: f64,
-    /// Site altitude above mean sea level.
+    /// Site altitude above mean sea level (the start altitude).
     pub alt_m: f64,
+    /// Altitude of the ground under the start point, above mean sea level: the reference of
+    /// every height above ground (wind profiles, turbulence, gust triggers) and the default
+    /// ground-impact altitude. Default: `alt_m` (a launch from the ground); an aircraft that
+    /// starts in the air gives the terrain altitude here.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ground_alt_m: Option<f64>,
     /// Initial speed along the launch direction (with `elevation_deg` and `azimuth_deg`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub speed_mps: Option<f64>,
@@ -865,8 +871,8 @@ pub struct TrajectorySpec {
 /// The document one run is built from: everything a parameter path can address.
 ///
 /// Paths of grids and dispersions name a number in this document: `vehicle.*`, `launch.*`,
-/// `atmosphere.*`, `gravity.*`, `integrator.*`, `termination.*`, and `wind.*`, which is the
-/// run's wind scenario.
+/// `earth.*`, `atmosphere.*`, `gravity.*`, `integrator.*`, `termination.*`, `trim.*`, and
+/// `wind.*`, which is the run's wind scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunDoc {

@@ -187,10 +187,12 @@ pub fn summarize(view: &RunsView<'_>, opts: &Options) -> Result<Vec<GroupSummary
         };
         let mut metrics = Vec::new();
         for (name, values) in view.metrics {
-            let sample = Sample::from_options(ok_rows.iter().map(|&i| values[i]))?;
-            if sample.is_empty() {
+            // A metric with no value in the group (no impact when every run ends at apogee, no
+            // attitude for the point mass) has no statistics and is left out.
+            if ok_rows.iter().all(|&i| values[i].is_none_or(f64::is_nan)) {
                 continue;
             }
+            let sample = Sample::from_options(ok_rows.iter().map(|&i| values[i]))?;
             let summary = sample.summary(&opts.percents)?;
             let n = sample.len();
             let mean_ci = match (n >= 2, n <= BOOTSTRAP_MEAN_MAX_N) {
