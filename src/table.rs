@@ -28,6 +28,40 @@ pub struct Table1 {
     y: Vec<f64>,
     /// Integral of the interpolant from x[0] to x[i].
     cumulative: Vec<f64>,
+    /// Reciprocal spacing of an evenly spaced abscissa, for an O(1) segment search.
+    uniform: Option<f64>,
+}
+
+/// Reciprocal of the spacing when the abscissa `x` (strictly increasing, at least 2 values) is
+/// evenly spaced to 1e-9 relative, else None.
+#[must_use]
+pub fn uniform_spacing(x: &[f64]) -> Option<f64> {
+    let n = x.len();
+    let dx = (x[n - 1] - x[0]) / (n - 1) as f64;
+    let even = x.windows(2).all(|w| ((w[1] - w[0]) - dx).abs() <= 1e-9 * dx);
+    (even && dx > 0.0).then(|| 1.0 / dx)
+}
+
+/// Index `i` of the segment `[x[i], x[i+1]]` that holds `v`, clamped to the end segments: the
+/// first index whose abscissa is > v, minus one. With an evenly spaced abscissa
+/// (`uniform` = 1 / spacing) the index is computed and corrected by at most one step, so the
+/// result is the same as the binary search's.
+#[inline]
+#[must_use]
+pub fn segment_of(x: &[f64], uniform: Option<f64>, v: f64) -> usize {
+    let n = x.len();
+    match uniform {
+        Some(inv_dx) if v.is_finite() => {
+            let mut i = (((v - x[0]) * inv_dx).max(0.0) as usize).min(n - 2);
+            if i > 0 && x[i] > v {
+                i -= 1;
+            } else if i + 2 < n && x[i + 1] <= v {
+                i += 1;
+            }
+            i
+        }
+        _ => x.partition_point(|&xi| xi <= v).clamp(1, n - 1) - 1,
+    }
 }
 
 impl Table1 {
@@ -53,7 +87,8 @@ impl Table1 {
         for i in 1..x.len() {
             cumulative[i] = cumulative[i - 1] + 0.5 * (y[i - 1] + y[i]) * (x[i] - x[i - 1]);
         }
-        Ok(Self { x, y, cumulative })
+        let uniform = uniform_spacing(&x);
+        Ok(Self { x, y, cumulative, uniform })
     }
 
     /// Abscissa values.
@@ -70,10 +105,7 @@ impl Table1 {
 
     /// Index `i` of the segment `[x[i], x[i+1]]` that holds `x` (clamped to the end segments).
     fn segment(&self, x: f64) -> usize {
-        let n = self.x.len();
-        // partition_point: first index whose abscissa is > x.
-        let p = self.x.partition_point(|&xi| xi <= x);
-        p.clamp(1, n - 1) - 1
+        segment_of(&self.x, self.uniform, x)
     }
 
     /// Linear interpolation, clamped to the end values outside the abscissa range.
@@ -130,6 +162,21 @@ mod tests {
         assert_eq!(t.integral_to(1.0), 1.0);
         assert_eq!(t.integral_to(3.0), 5.0);
         assert_eq!(t.integral_to(10.0), 5.0);
+    }
+
+    #[test]
+    fn the_even_grid_search_agrees_with_the_binary_search() {
+        let x: Vec<f64> = (1..=20).map(|i| f64::from(i) * 0.2).collect();
+        let inv = uniform_spacing(&x).expect("0.2 steps are even to 1e-9");
+        let mut probes: Vec<f64> = x.clone();
+        probes.extend(x.iter().map(|v| v + 1e-13));
+        probes.extend(x.iter().map(|v| v - 1e-13));
+        probes.extend((0..=500).map(|k| f64::from(k) * 0.0091));
+        for v in probes {
+            let want = x.partition_point(|&xi| xi <= v).clamp(1, x.len() - 1) - 1;
+            assert_eq!(segment_of(&x, Some(inv), v), want, "at {v}");
+        }
+        assert!(uniform_spacing(&[0.0, 1.0, 3.0]).is_none());
     }
 
     #[test]

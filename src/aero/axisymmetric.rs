@@ -145,13 +145,15 @@ pub struct MachTable {
     /// Coefficients at each Mach number, row-major (one row per Mach number; one row if
     /// constant).
     rows: Vec<[f64; AxiCoefficients::COUNT]>,
+    /// Reciprocal spacing of an evenly spaced grid (O(1) interval search).
+    uniform: Option<f64>,
 }
 
 impl MachTable {
     /// Constant coefficients.
     #[must_use]
     pub fn constant(c: AxiCoefficients) -> Self {
-        Self { mach: Vec::new(), rows: vec![c.to_array()] }
+        Self { mach: Vec::new(), rows: vec![c.to_array()], uniform: None }
     }
 
     /// A table: `rows[i]` holds the coefficients at `mach[i]`. The checks are those of
@@ -174,7 +176,8 @@ impl MachTable {
                 return Err(TableError::NotIncreasing(i, mach[i - 1], mach[i]));
             }
         }
-        Ok(Self { mach, rows })
+        let uniform = crate::table::uniform_spacing(&mach);
+        Ok(Self { mach, rows, uniform })
     }
 
     /// The Mach grid (empty for constant coefficients).
@@ -200,7 +203,7 @@ impl MachTable {
         if m >= self.mach[n - 1] {
             return AxiCoefficients::from_array(self.rows[n - 1]);
         }
-        let i = self.mach.partition_point(|&x| x <= m).clamp(1, n - 1) - 1;
+        let i = crate::table::segment_of(&self.mach, self.uniform, m);
         let f = (m - self.mach[i]) / (self.mach[i + 1] - self.mach[i]);
         let (a, b) = (&self.rows[i], &self.rows[i + 1]);
         AxiCoefficients::from_array(std::array::from_fn(|k| a[k] + f * (b[k] - a[k])))

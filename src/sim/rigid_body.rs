@@ -81,6 +81,10 @@ fn lerp_m(a: &Mat3, b: &Mat3, f: f64) -> Mat3 {
 
 /// Attitude of c_b_i relative to the local NED axes of `local`: c_b_ned = c_b_i c_i_ned.
 fn c_b_ned(c_b_i: &Mat3, local: &Local) -> Mat3 {
+    // The flat Earth's inertial frame is NED itself.
+    if local.c_ned_i == crate::math::IDENTITY {
+        return *c_b_i;
+    }
     mul(c_b_i, &transpose(&local.c_ned_i))
 }
 
@@ -115,7 +119,8 @@ impl Dynamics<N> for RigidBody {
         let c_b_i = quat::dcm(&q);
         let c_bn = c_b_ned(&c_b_i, &k.local);
         let v_air_b = mul_vec(&c_bn, sub(k.vel_ned_mps, wind_ned));
-        let mut rate_air_b = sub(w, mul_vec(&c_b_i, inp.earth.omega_i()));
+        let omega_e = inp.earth.omega_i();
+        let mut rate_air_b = if omega_e == [0.0; 3] { w } else { sub(w, mul_vec(&c_b_i, omega_e)) };
         if let Some(g) = gust_rates_ned {
             rate_air_b = sub(rate_air_b, mul_vec(&c_bn, g));
         }
