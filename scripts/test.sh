@@ -5,7 +5,7 @@
 #    pyarrow, numpy), from python/requirements.txt;
 # 2. cargo fmt --check and cargo clippy (warnings are errors);
 # 3. cargo test (unit tests, the integration binary, doctests), with the interop test
-#    required to find its Python.
+#    required to find its Python and the report test required to find Chromium.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -16,4 +16,4 @@ fi
 
 cargo fmt --all -- --check
 cargo clippy --all-targets --locked -- -D warnings
-SORTIE_REQUIRE_PYTHON=1 SORTIE_PYTHON="$PWD/.venv/bin/python" cargo test --locked
+SORTIE_REQUIRE_PYTHON=1 SORTIE_PYTHON="$PWD/.venv/bin/python" SORTIE_REQUIRE_CHROMIUM=1 cargo test --locked

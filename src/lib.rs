@@ -21,6 +21,7 @@ pub mod exec;
 pub mod io;
 pub mod math;
 pub mod plan;
+pub mod report;
 pub mod rng;
 pub mod sim;
 pub mod spec;

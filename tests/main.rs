@@ -7,6 +7,7 @@ mod util;
 mod cli;
 mod interop;
 mod nesc;
+mod report;
 mod resume;
 mod six_dof;
 mod verification;

@@ -147,6 +147,28 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// A self-contained HTML report of a results directory (inline SVG plots) and PNG impact
+    /// plots beside it.
+    Report {
+        /// The results directory.
+        dir: PathBuf,
+        /// Output HTML file [default: DIR/report.html]; the impact PNGs go beside it as
+        /// <stem>-impact-<group number>.png.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Grouping columns [default: grid_cell,wind_scenario]; `none` for one group.
+        #[arg(long, value_delimiter = ',')]
+        by: Vec<String>,
+        /// Trajectories drawn per group (campaigns that write trajectories).
+        #[arg(long, default_value_t = 10)]
+        trajectories: usize,
+        /// Bootstrap resamples of the confidence intervals.
+        #[arg(long, default_value_t = 1000)]
+        resamples: usize,
+        /// Two-sided confidence of the intervals and convergence bands.
+        #[arg(long, default_value_t = 0.95)]
+        confidence: f64,
+    },
     /// Wind scenario tools.
     Wind {
         #[command(subcommand)]

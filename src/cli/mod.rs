@@ -25,8 +25,9 @@ use sortie::io::parquet::{
     plan_batch, plan_schema, summary_batch, wind_sample_batch, write_file, writer_properties,
 };
 use sortie::io::store::{self, Store};
+use sortie::io::summary::{SummaryRequest, summarize_dir};
 use sortie::plan::{Plan, spec_hash};
-use sortie::stats::campaign::{GroupSummary, Options as SummaryOptions, Requirement, RunsView, summarize};
+use sortie::stats::campaign::{GroupSummary, Requirement};
 use sortie::wind::sample::{StraightPath, sample_path};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -177,88 +178,20 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
             confidence,
             out,
         } => {
-            let status = store::status(&dir).with_context(|| format!("reading {}", dir.display()))?;
-            let seed = store::read_spec(&dir)?.spec.seed;
-            let runs_dir = dir.join(store::RUNS_DIR);
-            let available = sortie::io::dataset::column_names(&runs_dir)?;
-            anyhow::ensure!(!available.is_empty(), "{} has no finished runs yet", dir.display());
-            let by: Vec<String> = match by.as_slice() {
-                [] => vec!["grid_cell".into(), "wind_scenario".into()],
-                [n] if n == "none" => Vec::new(),
-                b => b.to_vec(),
-            };
-            let requirements = requirements
-                .iter()
-                .map(|r| Requirement::parse(r))
-                .collect::<Result<Vec<_>, String>>()
-                .map_err(anyhow::Error::msg)?;
-            let metrics: Vec<String> = if metrics.is_empty() {
-                sortie::sim::SUMMARY_COLUMNS
-                    .iter()
-                    .map(|s| s.to_string())
-                    .filter(|m| available.contains(m))
-                    .collect()
-            } else {
-                metrics
-            };
-            let mut names: Vec<&str> = vec!["status", "message"];
-            names.extend(by.iter().map(String::as_str));
-            names.extend(metrics.iter().map(String::as_str));
-            names.extend(requirements.iter().map(|r| r.metric.as_str()));
-            names.extend(
-                ["impact_n_m", "impact_e_m", "impact_downrange_m", "impact_crossrange_m"]
-                    .iter()
-                    .filter(|c| available.iter().any(|a| a == *c)),
-            );
-            names.sort_unstable();
-            names.dedup();
-            let table = sortie::io::dataset::read_columns(&runs_dir, &names)?;
-            let group = table.group_labels(&by);
-            let ok: Vec<bool> = table
-                .texts("status")
-                .context("status column")?
-                .iter()
-                .map(|s| s.as_deref() == Some("ok"))
-                .collect();
-            let message = table.texts("message").context("message column")?.to_vec();
-            let mut cols: Vec<String> = metrics.clone();
-            for extra in ["impact_n_m", "impact_e_m", "impact_downrange_m", "impact_crossrange_m"] {
-                if !cols.iter().any(|c| c == extra) && available.iter().any(|a| a == extra) {
-                    cols.push(extra.to_string());
-                }
-            }
-            for r in &requirements {
-                if !cols.contains(&r.metric) {
-                    cols.push(r.metric.clone());
-                }
-            }
-            let metric_cols: Vec<(String, Vec<Option<f64>>)> = cols
-                .iter()
-                .map(|m| {
-                    Ok((
-                        m.clone(),
-                        table.numbers(m).with_context(|| format!("`{m}` is not a numeric column"))?.to_vec(),
-                    ))
-                })
-                .collect::<Result<_>>()?;
-            let view = RunsView { group: &group, ok: &ok, message: &message, metrics: &metric_cols };
-            let opts = SummaryOptions {
-                percents: percentiles.clone(),
+            let req = summary_request(
+                by,
+                metrics,
+                percentiles.clone(),
+                &requirements,
+                reliability,
+                req_confidence,
+                planned_failures,
                 resamples,
                 confidence,
-                seed,
-                requirements,
-                reliability,
-                requirement_confidence: req_confidence,
-                planned_failures,
-                top_messages: 5,
-            };
-            let mut groups = summarize(&view, &opts)?;
-            // The extra impact columns serve the dispersion; list only the metrics asked for.
-            for g in &mut groups {
-                g.metrics.retain(|m| metrics.contains(&m.metric));
-            }
-            print!("{}", describe_summary(&status.name, &groups, &percentiles));
+            )?;
+            let s = summarize_dir(&dir, &req).with_context(|| format!("summarizing {}", dir.display()))?;
+            let (status, groups, by) = (&s.status, &s.groups, &s.by);
+            print!("{}", describe_summary(&status.name, groups, &percentiles));
             let prefix = out.unwrap_or_else(|| dir.join("summary"));
             let json = serde_json::json!({
                 "campaign": status.name,
@@ -272,7 +205,7 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
             std::fs::write(&jpath, serde_json::to_vec_pretty(&json)?)
                 .with_context(|| format!("writing {}", jpath.display()))?;
             let ppath = prefix.with_extension("parquet");
-            let batch = summary_batch(&groups, &percentiles)?;
+            let batch = summary_batch(groups, &percentiles)?;
             let file =
                 std::fs::File::create(&ppath).with_context(|| format!("writing {}", ppath.display()))?;
             let props = parquet::file::properties::WriterProperties::builder().build();
@@ -280,11 +213,80 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
             note!("summary -> {} and {}", ppath.display(), jpath.display());
             Ok(ExitCode::SUCCESS)
         }
+        Command::Report { dir, out, by, trajectories, resamples, confidence } => {
+            let req = summary_request(
+                by,
+                Vec::new(),
+                vec![1.0, 5.0, 50.0, 95.0, 99.0],
+                &[],
+                0.9973,
+                0.9,
+                0,
+                resamples,
+                confidence,
+            )?;
+            let s = summarize_dir(&dir, &req).with_context(|| format!("summarizing {}", dir.display()))?;
+            let runs = sortie::io::summary::read_trajectories(&dir, &s, trajectories)
+                .with_context(|| format!("reading trajectories of {}", dir.display()))?;
+            let site_alt_m = store::read_spec(&dir)?.spec.launch.alt_m;
+            let report = sortie::report::render(&s, &runs, site_alt_m)?;
+            let html = out.unwrap_or_else(|| dir.join("report.html"));
+            std::fs::write(&html, &report.html).with_context(|| format!("writing {}", html.display()))?;
+            let stem = html.file_stem().map_or_else(|| "report".into(), |x| x.to_string_lossy().into_owned());
+            let parent = html.parent().map(Path::to_path_buf).unwrap_or_default();
+            let mut pngs = Vec::new();
+            for (k, (_, png)) in report.impact_png.iter().enumerate() {
+                let p = parent.join(format!("{stem}-impact-{k}.png"));
+                std::fs::write(&p, png).with_context(|| format!("writing {}", p.display()))?;
+                pngs.push(p.display().to_string());
+            }
+            println!("report: {}", html.display());
+            for p in &pngs {
+                println!("impact plot: {p}");
+            }
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Bench { campaign } => {
             let loaded = load(&campaign)?;
             bench(&loaded)
         }
     }
+}
+
+/// The summary options of `summarize` and `report` (`--by none` for one group).
+#[allow(clippy::too_many_arguments)]
+fn summary_request(
+    by: Vec<String>,
+    metrics: Vec<String>,
+    percents: Vec<f64>,
+    requirements: &[String],
+    reliability: f64,
+    requirement_confidence: f64,
+    planned_failures: u64,
+    resamples: usize,
+    confidence: f64,
+) -> Result<SummaryRequest> {
+    let by: Vec<String> = match by.as_slice() {
+        [] => SummaryRequest::default_by(),
+        [n] if n == "none" => Vec::new(),
+        b => b.to_vec(),
+    };
+    let requirements = requirements
+        .iter()
+        .map(|r| Requirement::parse(r))
+        .collect::<Result<Vec<_>, String>>()
+        .map_err(anyhow::Error::msg)?;
+    Ok(SummaryRequest {
+        by,
+        metrics,
+        percents,
+        requirements,
+        reliability,
+        requirement_confidence,
+        planned_failures,
+        resamples,
+        confidence,
+    })
 }
 
 fn load(c: &CampaignArgs) -> Result<Loaded> {

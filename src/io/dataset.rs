@@ -160,6 +160,15 @@ pub fn column_names(dir: &Path) -> Result<Vec<String>, IoError> {
 pub fn read_columns(dir: &Path, names: &[&str]) -> Result<Table, IoError> {
     let mut table = Table::default();
     for path in part_files(dir)? {
+        read_part(&path, names, &mut table)?;
+    }
+    Ok(table)
+}
+
+/// Appends the named columns of one part file to `table`.
+fn read_part(path: &Path, names: &[&str], table: &mut Table) -> Result<(), IoError> {
+    {
+        let path = path.to_path_buf();
         let file = std::fs::File::open(&path).map_err(file_err(&path))?;
         let corrupt = |e: parquet::errors::ParquetError| IoError::Corrupt {
             path: path.clone(),
@@ -189,6 +198,49 @@ pub fn read_columns(dir: &Path, names: &[&str]) -> Result<Table, IoError> {
                 append(table.columns.get_mut(*n).expect("inserted"), &batch, n, &path)?;
             }
             table.rows += batch.num_rows();
+        }
+    }
+    Ok(())
+}
+
+/// Reads the named columns of the rows of `dir` whose `run_index` is in `runs` (`run_index`
+/// must be among `names`). Part files are in run-index order, so reading stops after the
+/// first file that reaches past the largest run asked for.
+pub fn read_columns_for_runs(
+    dir: &Path,
+    names: &[&str],
+    runs: &std::collections::BTreeSet<u64>,
+) -> Result<Table, IoError> {
+    let mut table = Table::default();
+    let Some(&last) = runs.last() else { return Ok(table) };
+    for path in part_files(dir)? {
+        let mut part = Table::default();
+        read_part(&path, names, &mut part)?;
+        let Some(ri) = part.numbers("run_index") else {
+            return Err(IoError::Corrupt { path, message: "no numeric `run_index` column".into() });
+        };
+        let keep: Vec<usize> =
+            (0..part.rows).filter(|&i| ri[i].is_some_and(|r| runs.contains(&(r as u64)))).collect();
+        let beyond = ri.iter().flatten().any(|&r| r as u64 >= last);
+        for (name, col) in part.columns {
+            let dst = table.columns.entry(name).or_insert_with(|| match col {
+                Column::Number(_) => Column::Number(Vec::new()),
+                Column::Text(_) => Column::Text(Vec::new()),
+            });
+            match (dst, col) {
+                (Column::Number(d), Column::Number(s)) => d.extend(keep.iter().map(|&i| s[i])),
+                (Column::Text(d), Column::Text(s)) => d.extend(keep.iter().map(|&i| s[i].clone())),
+                _ => {
+                    return Err(IoError::Corrupt {
+                        path,
+                        message: "column types differ between parts".into(),
+                    });
+                }
+            }
+        }
+        table.rows += keep.len();
+        if beyond {
+            break;
         }
     }
     Ok(table)

@@ -24,6 +24,7 @@ pub mod dataset;
 pub mod load;
 pub mod parquet;
 pub mod store;
+pub mod summary;
 
 use std::path::PathBuf;
 use thiserror::Error;

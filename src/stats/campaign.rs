@@ -187,10 +187,12 @@ pub fn summarize(view: &RunsView<'_>, opts: &Options) -> Result<Vec<GroupSummary
         };
         let mut metrics = Vec::new();
         for (name, values) in view.metrics {
-            let sample = Sample::from_options(ok_rows.iter().map(|&i| values[i]))?;
-            if sample.is_empty() {
-                continue;
-            }
+            // A metric with no value in this group (e.g. all null) is left out, not an error.
+            let sample = match Sample::from_options(ok_rows.iter().map(|&i| values[i])) {
+                Ok(s) => s,
+                Err(StatsError::TooFew { .. }) => continue,
+                Err(e) => return Err(e),
+            };
             let summary = sample.summary(&opts.percents)?;
             let n = sample.len();
             let mean_ci = match (n >= 2, n <= BOOTSTRAP_MEAN_MAX_N) {
@@ -280,6 +282,7 @@ mod tests {
             ("x_m".to_string(), vec![Some(1.0), Some(10.0), None, Some(3.0), Some(20.0)]),
             ("impact_n_m".to_string(), vec![Some(1.0), Some(0.0), None, Some(-1.0), Some(2.0)]),
             ("impact_e_m".to_string(), vec![Some(0.0), Some(1.0), None, Some(2.0), Some(-2.0)]),
+            ("all_null_s".to_string(), vec![None; 5]),
         ];
         let view = RunsView { group: &group, ok: &ok, message: &message, metrics: &metrics };
         let opts = Options {
@@ -305,6 +308,8 @@ mod tests {
         assert_eq!(a.requirements[0].check.failures, 1);
         assert_eq!(s[1].requirements[0].check.failures, 2);
         assert!(a.impact.is_some());
+        // A metric without any value is left out rather than failing the summary.
+        assert!(a.metrics.iter().all(|m| m.metric != "all_null_s"));
         assert_eq!(Requirement::parse("impact_range_m >= 1e3").unwrap().op, ">=");
         assert!(Requirement::parse("nonsense").is_err());
     }
