@@ -31,6 +31,7 @@ pub mod turbulence;
 
 /// A mean-wind model resolved into SI units.
 #[derive(Debug, Clone, PartialEq)]
+#[allow(clippy::large_enum_variant, reason = "one per run, built once and borrowed; no hot copies")]
 pub enum MeanWind {
     /// Still air.
     None,
