@@ -42,11 +42,11 @@ impl fmt::Display for Invalid {
     }
 }
 
-fn bad<T>(path: &str, message: impl Into<String>) -> Result<T, Invalid> {
+pub(crate) fn bad<T>(path: &str, message: impl Into<String>) -> Result<T, Invalid> {
     Err(Invalid { path: path.into(), message: message.into() })
 }
 
-fn check(path: &str, v: f64, ok: bool, rule: &str) -> Result<f64, Invalid> {
+pub(crate) fn check(path: &str, v: f64, ok: bool, rule: &str) -> Result<f64, Invalid> {
     if !v.is_finite() {
         return bad(path, format!("must be finite (got {v})"));
     }
@@ -56,11 +56,11 @@ fn check(path: &str, v: f64, ok: bool, rule: &str) -> Result<f64, Invalid> {
     Ok(v)
 }
 
-fn positive(path: &str, v: f64) -> Result<f64, Invalid> {
+pub(crate) fn positive(path: &str, v: f64) -> Result<f64, Invalid> {
     check(path, v, v > 0.0, "> 0")
 }
 
-fn non_negative(path: &str, v: f64) -> Result<f64, Invalid> {
+pub(crate) fn non_negative(path: &str, v: f64) -> Result<f64, Invalid> {
     check(path, v, v >= 0.0, ">= 0")
 }
 

@@ -13,37 +13,15 @@ use crate::aero::{
     Aero, Aircraft, AxiCoefficients, Axisymmetric, ControlChannel, ControlSchedule, Drag, DragShape, Lateral,
     Lift, MachTable, Pitch, Propulsion, Stall,
 };
-use crate::plan::resolve::Invalid;
+use crate::plan::resolve::{Invalid, bad, check, non_negative, positive};
 use crate::spec::aero::{
     AeroSpec, AircraftSpec, AxisymmetricSpec, CanardsSpec, ControlValueSpec, ControlsSpec, MachCoefSpec,
     PropulsionSpec,
 };
 use crate::table::Table1;
 
-fn bad<T>(path: &str, message: impl Into<String>) -> Result<T, Invalid> {
-    Err(Invalid { path: path.into(), message: message.into() })
-}
-
-fn check(path: &str, v: f64, ok: bool, rule: &str) -> Result<f64, Invalid> {
-    if !v.is_finite() {
-        return bad(path, format!("must be finite (got {v})"));
-    }
-    if !ok {
-        return bad(path, format!("must be {rule} (got {v})"));
-    }
-    Ok(v)
-}
-
 fn finite(path: &str, v: f64) -> Result<f64, Invalid> {
     check(path, v, true, "")
-}
-
-fn positive(path: &str, v: f64) -> Result<f64, Invalid> {
-    check(path, v, v > 0.0, "> 0")
-}
-
-fn non_negative(path: &str, v: f64) -> Result<f64, Invalid> {
-    check(path, v, v >= 0.0, ">= 0")
 }
 
 /// Resolves `spec`, found at `path` in the run document (e.g. `vehicle.aero`).
