@@ -161,65 +161,59 @@ pub fn resolve(doc: &RunDoc, trajectory_every_s: Option<f64>) -> Result<RunInput
 }
 
 fn resolve_earth(doc: &RunDoc, lat_rad: f64) -> Result<EarthModel, Invalid> {
-    let e = &doc.earth;
-    let wgs = EarthModel::wgs84();
-    let EarthModel::Ellipsoid { a_m: _, f: _, gm_m3ps2: gm0, j2: j20, omega_radps: w0 } = wgs else {
-        unreachable!("wgs84() is an ellipsoid")
+    use crate::earth::{
+        EARTH_MEAN_RADIUS_M, WGS84_A_M, WGS84_F, WGS84_GM_M3PS2, WGS84_J2, WGS84_OMEGA_RADPS,
     };
-    let gm = e.gm_m3ps2.map(|v| positive("earth.gm_m3ps2", v)).transpose()?.unwrap_or(gm0);
-    let omega =
-        e.omega_radps.map(|v| check("earth.omega_radps", v, v.abs() < 1e-2, "|omega| < 0.01")).transpose()?;
+    let e = &doc.earth;
     let unused = |k: &str, given: bool| {
         if given { bad(&format!("earth.{k}"), "does not apply to this Earth model") } else { Ok(()) }
     };
-    match e.model {
-        EarthModelSpec::Flat => {
-            unused("radius_m", e.radius_m.is_some())?;
-            unused("gm_m3ps2", e.gm_m3ps2.is_some())?;
-            unused("omega_radps", e.omega_radps.is_some())?;
-            unused("j2", e.j2.is_some())?;
-            let g = &doc.gravity;
-            let g0 = match g.g0_mps2 {
-                Some(v) => positive("gravity.g0_mps2", v)?,
-                None => wgs84_normal_gravity_mps2(lat_rad),
-            };
-            let gravity = match g.model {
-                GravityModel::Constant => FlatGravity::Constant { g_mps2: g0 },
-                GravityModel::InverseSquare => FlatGravity::InverseSquare { g0_mps2: g0 },
-            };
-            Ok(EarthModel::Flat { gravity })
-        }
-        EarthModelSpec::Sphere | EarthModelSpec::Wgs84 => {
-            if doc.gravity != crate::spec::GravitySpec::default() {
-                return bad(
-                    "gravity",
-                    "applies to the flat Earth; a round Earth's gravitation follows from its model",
-                );
-            }
-            if e.model == EarthModelSpec::Sphere {
-                unused("j2", e.j2.is_some())?;
-                let radius_m = e.radius_m.map(|v| positive("earth.radius_m", v)).transpose()?;
-                Ok(EarthModel::Sphere {
-                    radius_m: radius_m.unwrap_or(crate::earth::EARTH_MEAN_RADIUS_M),
-                    gm_m3ps2: gm,
-                    omega_radps: omega.unwrap_or(w0),
-                })
-            } else {
-                unused("radius_m", e.radius_m.is_some())?;
-                let j2 = e.j2.map(|v| check("earth.j2", v, v.abs() < 0.1, "|j2| < 0.1")).transpose()?;
-                match wgs {
-                    EarthModel::Ellipsoid { a_m, f, .. } => Ok(EarthModel::Ellipsoid {
-                        a_m,
-                        f,
-                        gm_m3ps2: gm,
-                        j2: j2.unwrap_or(j20),
-                        omega_radps: omega.unwrap_or(w0),
-                    }),
-                    _ => unreachable!("wgs84() is an ellipsoid"),
-                }
-            }
-        }
+    if e.model == EarthModelSpec::Flat {
+        unused("radius_m", e.radius_m.is_some())?;
+        unused("gm_m3ps2", e.gm_m3ps2.is_some())?;
+        unused("omega_radps", e.omega_radps.is_some())?;
+        unused("j2", e.j2.is_some())?;
+        let g = &doc.gravity;
+        let g0 = match g.g0_mps2 {
+            Some(v) => positive("gravity.g0_mps2", v)?,
+            None => wgs84_normal_gravity_mps2(lat_rad),
+        };
+        let gravity = match g.model {
+            GravityModel::Constant => FlatGravity::Constant { g_mps2: g0 },
+            GravityModel::InverseSquare => FlatGravity::InverseSquare { g0_mps2: g0 },
+        };
+        return Ok(EarthModel::Flat { gravity });
     }
+    if doc.gravity != crate::spec::GravitySpec::default() {
+        return bad(
+            "gravity",
+            "applies to the flat Earth; a round Earth's gravitation follows from its model",
+        );
+    }
+    let gm_m3ps2 = e.gm_m3ps2.map(|v| positive("earth.gm_m3ps2", v)).transpose()?.unwrap_or(WGS84_GM_M3PS2);
+    let omega_radps = e
+        .omega_radps
+        .map(|v| check("earth.omega_radps", v, v.abs() < 1e-2, "|omega| < 0.01"))
+        .transpose()?
+        .unwrap_or(WGS84_OMEGA_RADPS);
+    if e.model == EarthModelSpec::Sphere {
+        unused("j2", e.j2.is_some())?;
+        let radius_m = e.radius_m.map(|v| positive("earth.radius_m", v)).transpose()?;
+        return Ok(EarthModel::Sphere {
+            radius_m: radius_m.unwrap_or(EARTH_MEAN_RADIUS_M),
+            gm_m3ps2,
+            omega_radps,
+        });
+    }
+    unused("radius_m", e.radius_m.is_some())?;
+    let j2 = e.j2.map(|v| check("earth.j2", v, v.abs() < 0.1, "|j2| < 0.1")).transpose()?;
+    Ok(EarthModel::Ellipsoid {
+        a_m: WGS84_A_M,
+        f: WGS84_F,
+        gm_m3ps2,
+        j2: j2.unwrap_or(WGS84_J2),
+        omega_radps,
+    })
 }
 
 fn resolve_atmosphere(doc: &RunDoc, offset_k: f64) -> Result<Atmosphere, Invalid> {

@@ -475,8 +475,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
             }
         }
         if f.phase.burning && burnout_s == Some(t) {
-            let k = kin(earth, t, &y);
-            f.burnout = Some((t, k.local.alt_m, norm(k.vel_ned_mps)));
+            f.burnout = Some((t, k0.local.alt_m, norm(k0.vel_ned_mps)));
             f.phase.burning = false;
             restart = true;
         }

@@ -17,7 +17,7 @@
 use super::flight::{Dynamics, Phase};
 use super::rigid_body::RigidBody;
 use super::{ModelKind, RunInputs};
-use crate::math::{mul_vec, quat};
+use crate::math::{mul_vec, norm, quat};
 use std::fmt;
 
 /// What to trim for.
@@ -99,15 +99,6 @@ fn residual(inp: &RunInputs, target: &TrimTarget, x: [f64; 3]) -> Result<[f64; 3
     Ok(r)
 }
 
-fn norm3(r: &[f64; 3]) -> f64 {
-    (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt()
-}
-
-fn solve3(j: &[[f64; 3]; 3], b: &[f64; 3]) -> Option<[f64; 3]> {
-    let inv = crate::math::inverse(j)?;
-    Some(mul_vec(&inv, *b))
-}
-
 /// Trims a rigid-body aircraft (an aircraft aerodynamic model with elevator and throttle) in
 /// steady straight flight; returns the solution and the inputs set to it.
 pub fn trim_straight(inp: &RunInputs, target: &TrimTarget) -> Result<(Trim, RunInputs), TrimError> {
@@ -125,10 +116,10 @@ pub fn trim_straight(inp: &RunInputs, target: &TrimTarget) -> Result<(Trim, RunI
     let h = [1e-6, 1e-6, 1e-6];
     let mut r = residual(inp, target, x)?;
     let mut iterations = 0;
-    while norm3(&r) > 1e-10 {
+    while norm(r) > 1e-10 {
         iterations += 1;
         if iterations > 60 {
-            return Err(TrimError(format!("Newton iteration did not converge (residual {:.3e})", norm3(&r))));
+            return Err(TrimError(format!("Newton iteration did not converge (residual {:.3e})", norm(r))));
         }
         let mut j = [[0.0; 3]; 3];
         for k in 0..3 {
@@ -140,7 +131,7 @@ pub fn trim_straight(inp: &RunInputs, target: &TrimTarget) -> Result<(Trim, RunI
                 j[i][k] = (rp[i] - rm[i]) / (2.0 * h[k]);
             }
         }
-        let Some(dx) = solve3(&j, &r) else {
+        let Some(dx) = crate::math::inverse(&j).map(|inv| mul_vec(&inv, r)) else {
             return Err(TrimError("singular Jacobian: the controls do not act on the residuals".into()));
         };
         // Backtracking: halve the step until the residual decreases.
@@ -148,7 +139,7 @@ pub fn trim_straight(inp: &RunInputs, target: &TrimTarget) -> Result<(Trim, RunI
         loop {
             let xn = [x[0] - lambda * dx[0], x[1] - lambda * dx[1], x[2] - lambda * dx[2]];
             let rn = residual(inp, target, xn)?;
-            if norm3(&rn) < norm3(&r) || lambda < 1e-4 {
+            if norm(rn) < norm(r) || lambda < 1e-4 {
                 (x, r) = (xn, rn);
                 break;
             }
