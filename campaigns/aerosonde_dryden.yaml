@@ -1,9 +1,10 @@
-# The Aerosonde UAV (campaigns/vehicles/aerosonde.yaml, Beard & McLain 2012 parameters) in
+# The Aerosonde UAV (campaigns/vehicles/aerosonde.yaml, the revised Beard & McLain set) in
 # steady level flight at the flight condition of seed 001 (AFRL-RQ-WP-TR-2022-0036: 1000 m,
 # u = 33.85 m/s, w = 0.615 m/s, i.e. an airspeed of 33.86 m/s), trimmed before every run,
 # flying open loop for 60 s through MIL-F-8785C Dryden turbulence (with the angular gust
 # components, span 2.9 m) of light and moderate severity. (In still air the trimmed aircraft
-# holds its state: tests/six_dof.rs.)
+# holds its state: tests/six_dof.rs. Open loop, the gusts excite the slightly unstable spiral
+# mode; campaigns/aerosonde_linear.yaml flies the same aircraft with seed 001's autopilot.)
 #
 #   cargo run --release -- validate campaigns/aerosonde_dryden.yaml   # prints the trim
 #   cargo run --release -- run campaigns/aerosonde_dryden.yaml

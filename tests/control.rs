@@ -294,12 +294,12 @@ fn control_errors_name_their_path() {
     assert!(load_campaign(&campaign("stol_approach.yaml"), &ov).is_err(), "unknown keys are rejected");
 }
 
-/// Seed 001's pitch-attitude and airspeed holds on the Aerosonde (campaigns/aerosonde_pid.yaml):
+/// Seed 001's pitch-attitude and airspeed holds on the Aerosonde (campaigns/aerosonde_linear.yaml):
 /// the trim is held, the +2 deg pitch step at 10 s and the +2 m/s airspeed step at 30 s are
-/// followed without steady error (integral action), the elevator servo's rate limit holds.
+/// followed without steady error (integral action), the wings stay level.
 #[test]
 fn aerosonde_pid_step_responses() {
-    let mut inp = nominal("aerosonde_pid.yaml", &[STILL]);
+    let mut inp = nominal("aerosonde_linear.yaml", &[STILL]);
     inp.trajectory_every_s = Some(0.1);
     let out = fly(&inp);
     let at = |t: f64| out.trajectory.iter().find(|p| (p.t_s - t).abs() < 1e-6).unwrap();
@@ -321,16 +321,18 @@ fn aerosonde_pid_step_responses() {
     assert!(rise.is_some_and(|r| r < 5.0) && peak < 3.0);
     assert!((settled - 2.0).abs() < 0.05, "{settled}");
     assert!((v_end - 2.0).abs() < 0.2, "{v_end}");
+    let roll = out.trajectory.iter().map(|p| p.attitude_deg.unwrap()[0].abs()).fold(0.0, f64::max);
+    println!("largest bank {roll:.4} deg");
+    assert!(roll < 0.5, "wings level: {roll}");
 }
 
 /// `sortie linearize --zn`: Ziegler-Nichols on the Aerosonde's pitch-attitude loop through its
-/// elevator servo. The ultimate gain is below seed 001's K_P = -1.44407 in magnitude, which is
-/// why that pitch hold alone oscillates divergently on this model (campaigns/aerosonde_pid.yaml
-/// adds a pitch damper); the pitch-rate loop has no ultimate gain (relative degree 2).
+/// elevator servo. Seed 001's K_P = -1.44407 lies well inside the stable range (its magnitude
+/// is below the ultimate gain's); the pitch-rate loop has no ultimate gain (relative degree 2).
 #[test]
 fn ziegler_nichols_on_the_aerosonde_pitch_loop() {
     let dir = tempdir();
-    let camp = campaign("aerosonde_pid.yaml");
+    let camp = campaign("aerosonde_linear.yaml");
     let out_dir = dir.path().join("lin");
     let out = sortie_ok(
         dir.path(),
@@ -350,6 +352,6 @@ fn ziegler_nichols_on_the_aerosonde_pitch_loop() {
     let line = t.lines().find(|l| l.contains("elevator <- theta_rad")).unwrap();
     let ku: f64 =
         line.split("ultimate gain ").nth(1).unwrap().split(',').next().unwrap().trim().parse().unwrap();
-    assert!(ku < 0.0 && ku.abs() < 1.44407, "{ku}");
+    assert!(ku < 0.0 && ku.abs() > 2.0 * 1.44407, "{ku}");
     assert!(t.contains("elevator <- q_radps: no ultimate gain"));
 }

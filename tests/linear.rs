@@ -10,9 +10,11 @@ use sortie::linear::{LinearModel, Options, inputs_at_state, linearize};
 use sortie::sim::ode::Method;
 use sortie::sim::{RunInputs, RunOutput, TrajectoryPoint, simulate};
 
-/// The nominal inputs of grid cell 0, wind scenario 0 of a bundled campaign with overrides.
+/// The nominal inputs of grid cell 0, wind scenario 0 of a bundled campaign with overrides,
+/// open loop (without the campaign's control law).
 fn nominal(rel: &str, overrides: &[(&str, &str)]) -> Result<RunInputs, String> {
-    let ov: Vec<(String, String)> = overrides.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+    let ov: Vec<(String, String)> =
+        [("control", "null")].iter().chain(overrides).map(|(k, v)| (k.to_string(), v.to_string())).collect();
     let loaded = load_campaign(&campaign(rel), &ov).map_err(|e| e.to_string())?;
     loaded.plan.nominal(0, 0).map_err(|e| e.to_string())
 }
@@ -34,12 +36,16 @@ fn gamma_deg(p: &TrajectoryPoint) -> f64 {
 
 const STILL: (&str, &str) = ("winds", r#"[{"name": "still_air", "kind": "none"}]"#);
 
-/// A 5 deg climb of the Aerosonde: theta = alpha + gamma, more throttle than level flight, and
-/// the nonlinear model holds the climb for 20 s.
+/// The first-printing Aerosonde (Beard and McLain 2012, no propeller torque): a symmetric
+/// aircraft whose straight climbs trim with no lateral controls at all.
+const SET_A: (&str, &str) = ("vehicle_file", "vehicles/aerosonde_2012.yaml");
+
+/// A 5 deg climb of the (first-printing) Aerosonde: theta = alpha + gamma, more throttle than
+/// level flight, no lateral controls, and the nonlinear model holds the climb.
 #[test]
 fn trim_climb_holds_its_flight_path() {
-    let level = nominal("aerosonde_linear.yaml", &[]).unwrap().trim.unwrap();
-    let inp = nominal("aerosonde_linear.yaml", &[("trim.flight_path_deg", "5")]).unwrap();
+    let level = nominal("aerosonde_linear.yaml", &[SET_A]).unwrap().trim.unwrap();
+    let inp = nominal("aerosonde_linear.yaml", &[SET_A, ("trim.flight_path_deg", "5")]).unwrap();
     let t = inp.trim.unwrap();
     println!(
         "Aerosonde 5 deg climb: alpha {:.4} deg, elevator {:.4} deg, throttle {:.4} (level {:.4}), {} iterations, residual {:.1e}",
@@ -106,7 +112,7 @@ fn trim_descent_of_the_stol_on_a_15_deg_glideslope() {
     assert!(err.contains("trim: no trim") && err.contains("below idle"), "{err}");
 }
 
-/// A level coordinated (zero-sideslip) turn of the Aerosonde at 10 deg/s. Without side force
+/// A level coordinated (zero-sideslip) turn of the (first-printing) Aerosonde at 10 deg/s. Without side force
 /// the lift, drag and thrust lie in the symmetry plane and the bank angle is exactly
 /// tan phi = V omega / (g cos alpha) (Stevens, Lewis and Johnson eq. 3.6-7 with beta = gamma
 /// = 0), i.e. tan phi = V omega / g to 0.1 %; with the Aerosonde's rudder side force
@@ -119,7 +125,7 @@ fn trim_level_turn_by_turn_rate_and_by_bank() {
     let v = 33.86;
     let pure = nominal(
         "aerosonde_linear.yaml",
-        &[("trim.turn_rate_dps", "10"), ("vehicle.aero.cy_dr_per_rad", "0")],
+        &[SET_A, ("trim.turn_rate_dps", "10"), ("vehicle.aero.cy_dr_per_rad", "0")],
     )
     .unwrap();
     let g = pure.earth.gravity_i(&pure.earth.locate(0.0, [0.0; 3]), [0.0; 3])[2];
@@ -136,7 +142,7 @@ fn trim_level_turn_by_turn_rate_and_by_bank() {
     assert!((tp.bank_rad - exact).abs() < 1e-8, "{} vs {exact}", tp.bank_rad);
     assert!((tp.bank_rad.tan() / simple.tan() - 1.0).abs() < 1e-3);
 
-    let inp = nominal("aerosonde_linear.yaml", &[("trim.turn_rate_dps", "10")]).unwrap();
+    let inp = nominal("aerosonde_linear.yaml", &[SET_A, ("trim.turn_rate_dps", "10")]).unwrap();
     let t = inp.trim.unwrap();
     println!(
         "Aerosonde 10 deg/s level turn: bank {:.4} deg, alpha {:.4} deg, beta {:.2e} deg, elevator {:.4}, aileron {:.4}, \
@@ -179,7 +185,7 @@ fn trim_level_turn_by_turn_rate_and_by_bank() {
     assert!((dist - r).abs() < 1e-3 * r, "on the circle of radius V / omega: {dist} vs {r}");
 
     let by_bank =
-        nominal("aerosonde_linear.yaml", &[("trim.bank_deg", &t.bank_rad.to_degrees().to_string())])
+        nominal("aerosonde_linear.yaml", &[SET_A, ("trim.bank_deg", &t.bank_rad.to_degrees().to_string())])
             .unwrap()
             .trim
             .unwrap();
@@ -197,7 +203,7 @@ fn trim_failures_are_explained() {
     let slow = nominal("aerosonde_linear.yaml", &[("trim.airspeed_mps", "12")]).unwrap_err();
     println!("12 m/s: {slow}");
     assert!(slow.contains("trim: no trim") && slow.contains("stall"), "{slow}");
-    // Beard's propeller gives no thrust at full throttle at k_motor = 80 m/s.
+    // The motor and propeller give less thrust at full throttle than the drag at 80 m/s.
     let steep = nominal("aerosonde_linear.yaml", &[("trim.airspeed_mps", "80")]).unwrap_err();
     println!("80 m/s: {steep}");
     assert!(steep.contains("above full throttle"), "{steep}");
@@ -407,11 +413,13 @@ fn seed_001_state_matrix_reading_and_its_modes() {
     assert!((0.4..0.55).contains(&ph_a) && (0.4..0.55).contains(&ph_t));
 }
 
-/// The Aerosonde's linear model at seed 001's condition: stable short period and phugoid; the
+/// The Aerosonde's linear model at seed 001's condition: stable short period and phugoid. The
 /// short period agrees with its two-degree-of-freedom approximation from the model's own
-/// derivatives, the phugoid with seed 001 (0.44-0.49 rad/s) and Lanchester's sqrt(2) g / V.
-/// Seed 001's short period (13.9 rad/s) belongs to the Aerosim data set, whose M_w is 8 times
-/// the Beard set's (README, "Linear models").
+/// derivatives and with seed 001's (13.92 rad/s, zeta 0.397, from its A and its transfer
+/// function); the phugoid with Lanchester's sqrt(2) g / V and, within 25 %, with seed 001's
+/// 0.44-0.49 rad/s (the seed's model fits 31 m/s better than 33.86, and has a piston engine:
+/// README, "Linear models"). At mavsim's 25 m/s the phugoid is mavsim's own 0.500 rad/s
+/// (`aerosonde_trim_and_linear_model_reproduce_mavsim`).
 #[test]
 fn aerosonde_modes_against_seed_001() {
     let (_, lin) = aerosonde_model();
@@ -430,7 +438,8 @@ fn aerosonde_modes_against_seed_001() {
     let (wn_sp, z_sp) = (sp.natural_frequency_radps.unwrap(), sp.damping_ratio.unwrap());
     println!("short period {wn_sp:.4} rad/s (approximation {wn_approx:.4}), zeta {z_sp:.4}");
     assert!((wn_sp / wn_approx - 1.0).abs() < 0.05);
-    assert!((2.0..20.0).contains(&wn_sp) && (0.2..0.8).contains(&z_sp));
+    println!("seed 001: short period 13.92 rad/s, zeta 0.397");
+    assert!((wn_sp / 13.92 - 1.0).abs() < 0.03 && (z_sp - 0.397).abs() < 0.05);
     let wn_ph = ph.natural_frequency_radps.unwrap();
     let lanchester = std::f64::consts::SQRT_2 * 9.81 / 33.86;
     println!("phugoid {wn_ph:.4} rad/s (seed 001: 0.44-0.49, Lanchester {lanchester:.4})");
@@ -597,4 +606,97 @@ fn trim_steady_heading_sideslip() {
         b.alt_m - a.alt_m
     );
     assert!(drift.iter().all(|d| *d < 1e-6) && (b.alt_m - a.alt_m).abs() < 1e-3);
+}
+
+/// The Aerosonde's trim and linear model reproduce those of the simulator its parameter set
+/// comes from: Beard and McLain's mavsim (randybeard/mavsim_public, file
+/// mavsim_python/design_projects/model_coef.py, commit 0dfa667: trim at 25 m/s, level, 100 m,
+/// constant density 1.2682 kg/m^3, g = 9.81). The data below are copied from that file: its
+/// A_lon has the states (u, w, q, theta, h) and the inputs (elevator, throttle), its A_lat
+/// (v, p, r, phi, psi) and (aileron, rudder), the orders of sortie's longitudinal and lateral
+/// blocks. Here the US 1976 atmosphere gets the temperature offset that gives 1.2682 kg/m^3
+/// at 100 m.
+///
+/// The lateral trim differs by design: the propeller torque needs aileron, whose side force
+/// sortie's trim balances with a sideslip of 1.1e-4 rad (residual below 1e-10), while mavsim's
+/// least-squares trim keeps v = 0 and leaves the side force as a residual; the sideslip's
+/// yawing moment changes the rudder by 1.1e-4 rad.
+#[test]
+fn aerosonde_trim_and_linear_model_reproduce_mavsim() {
+    #[rustfmt::skip]
+    let a_lon = [
+        -0.206751, 0.501088, -1.222177, -9.795068, -0.000000,
+        -0.561011, -4.463973, 24.370933, -0.540322, -0.000000,
+        0.200319, -3.992960, -5.294738, 0.000000, -0.000000,
+        0.000000, 0.000000, 0.999974, 0.000000, -0.000000,
+        0.050086, -0.998745, -0.000000, 24.999583, 0.000000,
+    ];
+    #[rustfmt::skip]
+    let b_lon = [-0.138152, 8.207536, -2.586197, 0.0, -36.112390, 0.0, 0.0, 0.0, 0.0, 0.0];
+    #[rustfmt::skip]
+    let a_lat = [
+        -0.776773, 1.252151, -24.968623, 9.797524, 0.000000,
+        -3.866719, -22.628851, 10.905041, 0.000000, 0.000000,
+        0.783077, -0.115092, -1.227655, 0.000000, 0.000000,
+        0.000000, 1.000000, 0.050149, 0.000000, 0.000000,
+        0.000000, -0.000000, 1.001256, 0.000000, 0.000000,
+    ];
+    #[rustfmt::skip]
+    let b_lat = [1.486172, 3.764969, 130.883678, -1.796374, 5.011735, -24.881341, 0.0, 0.0, 0.0, 0.0];
+    // mavsim's trim: alpha = theta, (elevator, aileron, rudder, throttle).
+    let (alpha_m, controls_m) = (0.050107, [-0.125044, 0.001837, -0.000303, 0.676775]);
+
+    let us = sortie::atmosphere::Us1976::STANDARD.at(100.0);
+    let offset_k = us.pressure_pa / (sortie::atmosphere::R_AIR_J_PER_KG_K * 1.2682) - us.temperature_k;
+    let offset = offset_k.to_string();
+    let inp = nominal(
+        "aerosonde_linear.yaml",
+        &[
+            STILL,
+            ("trim.airspeed_mps", "25"),
+            ("launch.alt_m", "100"),
+            ("atmosphere.temperature_offset_k", &offset),
+        ],
+    )
+    .unwrap();
+    let trim = inp.trim.as_ref().unwrap();
+    let ours = [trim.elevator_rad, trim.aileron_rad, trim.rudder_rad, trim.throttle];
+    println!(
+        "trim at 25 m/s: alpha {:.6} (mavsim {alpha_m}), controls {ours:.6?} (mavsim {controls_m:?}), beta {:.3e}, bank {:.3e}, residual {:.1e}",
+        trim.alpha_rad, trim.beta_rad, trim.bank_rad, trim.residual
+    );
+    assert!((trim.alpha_rad - alpha_m).abs() < 5e-4);
+    for (k, (o, m)) in ours.iter().zip(controls_m).enumerate() {
+        let tol = [5e-4, 1.5e-4, 1.5e-4, 1e-4][k];
+        assert!((o - m).abs() < tol, "control {k}: {o} vs {m}");
+    }
+    let lin = linearize(&inp, &Options::default()).unwrap();
+    let compare = |name: &str, ours: DMatrix<f64>, theirs: &[f64], cols: usize| {
+        let theirs = DMatrix::from_row_slice(ours.nrows(), cols, theirs);
+        let scale = theirs.amax();
+        let err = (&ours - &theirs).amax() / scale;
+        println!("{name}: largest difference {:.2e} of the largest entry {scale:.3}", err);
+        println!("ours {ours:.5}mavsim {theirs:.5}");
+        assert!(err < 0.01, "{name}");
+    };
+    let lon = ix::LONGITUDINAL;
+    let lat = ix::LATERAL;
+    compare("A_lon", lin.a.view((lon.start, lon.start), (5, 5)).into(), &a_lon, 5);
+    compare("A_lat", lin.a.view((lat.start, lat.start), (5, 5)).into(), &a_lat, 5);
+    let pick = |rows: std::ops::Range<usize>, cols: [usize; 2]| {
+        DMatrix::from_fn(5, 2, |i, j| lin.b[(rows.start + i, cols[j])])
+    };
+    compare("B_lon", pick(lon, [0, 3]), &b_lon, 2);
+    compare("B_lat", pick(lat, [1, 2]), &b_lat, 2);
+    let sp = lin.mode("short period").unwrap();
+    let ph = lin.mode("phugoid").unwrap();
+    println!(
+        "short period {:.4} rad/s zeta {:.4} (mavsim 11.010, 0.4431); phugoid {:.4} rad/s zeta {:.4} (mavsim 0.5000, 0.2082)",
+        sp.natural_frequency_radps.unwrap(),
+        sp.damping_ratio.unwrap(),
+        ph.natural_frequency_radps.unwrap(),
+        ph.damping_ratio.unwrap()
+    );
+    assert!((sp.natural_frequency_radps.unwrap() / 11.010 - 1.0).abs() < 0.01);
+    assert!((ph.natural_frequency_radps.unwrap() / 0.5000 - 1.0).abs() < 0.02);
 }

@@ -167,9 +167,11 @@ fn projectile_122mm_6dof_ballistic_case_reproduces_seed_003() {
 /// for why the numbers differ: another data set and propulsion model, and Beard's elevator sign).
 ///
 /// Seed 001 trims at alpha = atan(0.615 / 33.85) = 1.04 deg, throttle 0.556 and elevator
-/// +0.0317 rad; this vehicle trims at alpha 1.22 deg, throttle 0.449 and elevator -0.063 rad
-/// (Beard's sign: trailing edge up, nose up). The angle of attack agrees to 0.2 deg; the
-/// throttle and elevator belong to different propulsion and pitching-moment data.
+/// +0.0317 rad; this vehicle (the revised Beard and McLain set, whose linear model is seed
+/// 001's) trims at alpha 0.83 deg, throttle 0.909 and elevator -0.026 rad (Beard's sign:
+/// trailing edge up, nose up). The angle of attack agrees to 0.2 deg and the elevator's
+/// magnitude to 0.006 rad; the throttle belongs to another engine (seed 001's Aerosim model
+/// has a piston engine; this one a 12-cell electric motor near full power at 33.86 m/s).
 #[test]
 fn aerosonde_trim_holds_for_60_s_in_still_air() {
     let ov: Vec<(String, String)> = [("winds", r#"[{"name": "still_air", "kind": "none"}]"#), ("runs", "1")]
@@ -186,7 +188,7 @@ fn aerosonde_trim_holds_for_60_s_in_still_air() {
         trim.throttle
     );
     assert!((trim.alpha_rad.to_degrees() - 1.04).abs() < 0.5, "alpha near seed 001's 1.04 deg");
-    assert!((0.3..0.7).contains(&trim.throttle) && (-0.1..0.0).contains(&trim.elevator_rad));
+    assert!((0.85..0.95).contains(&trim.throttle) && (trim.elevator_rad.abs() - 0.0317).abs() < 0.01);
     assert!(trim.residual < 1e-9);
     let out = simulate(&inputs).unwrap();
     let t0 = out.trajectory.first().unwrap();

@@ -29,7 +29,9 @@
 //! Propulsion acts along body x through the moment reference point: Beard and McLain's simple
 //! propeller F = 1/2 rho S_prop C_prop [(k_motor delta_t)^2 - V^2] (negative, a drag, when the
 //! exit speed is below V) with the torque -k_Tp (k_Omega delta_t)^2 about body x (eqs.
-//! 4.17-4.18), or T = T_max delta_t (rho / 1.225)^n.
+//! 4.17-4.18); McLain's DC motor and propeller with thrust and torque coefficients quadratic in
+//! the advance ratio ([`MotorPropeller`], the model of the revised Aerosonde set); or
+//! T = T_max delta_t (rho / 1.225)^n.
 
 use super::{AirData, ControlSchedule, Controls, Incidence, Loads, rate_factor};
 
@@ -180,6 +182,9 @@ pub enum Propulsion {
         /// k_Omega, rad/s per unit throttle.
         k_omega: f64,
     },
+    /// McLain's DC motor driving a propeller with quadratic thrust and torque coefficients in
+    /// the advance ratio (see [`MotorPropeller`]).
+    MotorPropeller(MotorPropeller),
     /// T = max_thrust_n delta_t (rho / 1.225)^density_exponent.
     ThrottleThrust {
         /// Thrust at full throttle and rho = 1.225 kg/m^3.
@@ -187,6 +192,73 @@ pub enum Propulsion {
         /// Exponent of the density ratio.
         density_exponent: f64,
     },
+}
+
+/// McLain's propeller and motor model (T. McLain, "Propeller and motor model", supplement to
+/// Beard and McLain 2012, 2nd-printing chapter 4; parameters of the revised Aerosonde set in
+/// `randybeard/mavsim_public`, vehicles.md §3.1 set (b)).
+///
+/// The throttle sets the motor voltage V_in = V_max delta_t. The propeller speed Omega (rad/s)
+/// is where the motor torque K_Q ((V_in - K_V Omega) / R - i_0) equals the propeller torque
+/// rho D^5 C_Q(J) Omega^2 / (4 pi^2), with C_Q(J) = C_Q0 + C_Q1 J + C_Q2 J^2 and the advance
+/// ratio J = 2 pi V / (Omega D). Multiplied out this is a Omega^2 + b Omega + c = 0 with
+/// a = rho D^5 C_Q0 / (4 pi^2), b = rho D^4 C_Q1 V / (2 pi) + K_Q K_V / R and
+/// c = rho D^3 C_Q2 V^2 - K_Q V_in / R + K_Q i_0, of which Omega is the larger root (0 when it
+/// has none or it is negative). Thrust T = rho D^4 C_T(J) Omega^2 / (4 pi^2) along body x,
+/// C_T(J) = C_T0 + C_T1 J + C_T2 J^2; the propeller's reaction torque on the airframe is
+/// -Q = -rho D^5 C_Q(J) Omega^2 / (4 pi^2) about body x (a propeller turning positively about
+/// body x, seen from behind clockwise).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotorPropeller {
+    /// Propeller diameter D.
+    pub diameter_m: f64,
+    /// Motor voltage at full throttle V_max.
+    pub max_voltage_v: f64,
+    /// Back-EMF constant K_V, V s / rad.
+    pub kv_vs_per_rad: f64,
+    /// Torque constant K_Q, N m / A.
+    pub kq_nm_per_a: f64,
+    /// Winding resistance R.
+    pub resistance_ohm: f64,
+    /// No-load current i_0.
+    pub no_load_current_a: f64,
+    /// C_T0, C_T1, C_T2.
+    pub c_t: [f64; 3],
+    /// C_Q0, C_Q1, C_Q2.
+    pub c_q: [f64; 3],
+}
+
+impl MotorPropeller {
+    /// Propeller speed Omega (rad/s), thrust (N) and propeller torque Q (N m) at `rho_kgpm3`,
+    /// airspeed `airspeed_mps` and `throttle`.
+    #[must_use]
+    pub fn operating_point(&self, rho_kgpm3: f64, airspeed_mps: f64, throttle: f64) -> (f64, f64, f64) {
+        use std::f64::consts::PI;
+        let d = self.diameter_m;
+        let v = airspeed_mps;
+        let v_in = self.max_voltage_v * throttle;
+        let (kq, r) = (self.kq_nm_per_a, self.resistance_ohm);
+        let a = rho_kgpm3 * d.powi(5) * self.c_q[0] / (4.0 * PI * PI);
+        let b = rho_kgpm3 * d.powi(4) * self.c_q[1] * v / (2.0 * PI) + kq * self.kv_vs_per_rad / r;
+        let c = rho_kgpm3 * d.powi(3) * self.c_q[2] * v * v - kq * v_in / r + kq * self.no_load_current_a;
+        let disc = b * b - 4.0 * a * c;
+        let omega = if a == 0.0 {
+            if b == 0.0 { 0.0 } else { -c / b }
+        } else if disc < 0.0 {
+            0.0
+        } else {
+            (-b + disc.sqrt()) / (2.0 * a)
+        };
+        if omega.is_nan() || omega <= 0.0 {
+            return (0.0, 0.0, 0.0);
+        }
+        let j = 2.0 * PI * v / (omega * d);
+        let poly = |k: &[f64; 3]| k[0] + j * (k[1] + j * k[2]);
+        let n2 = omega * omega / (4.0 * PI * PI);
+        let thrust = rho_kgpm3 * d.powi(4) * poly(&self.c_t) * n2;
+        let torque = rho_kgpm3 * d.powi(5) * poly(&self.c_q) * n2;
+        (omega, thrust, torque)
+    }
 }
 
 impl Propulsion {
@@ -201,6 +273,10 @@ impl Propulsion {
                     0.5 * rho_kgpm3 * prop_area_m2 * c_prop * (exit * exit - airspeed_mps * airspeed_mps);
                 let omega = k_omega * throttle;
                 (thrust, -k_tp * omega * omega)
+            }
+            Self::MotorPropeller(m) => {
+                let (_, thrust, torque) = m.operating_point(rho_kgpm3, airspeed_mps, throttle);
+                (thrust, -torque)
             }
             Self::ThrottleThrust { max_thrust_n, density_exponent } => {
                 let ratio = if density_exponent == 0.0 {
@@ -457,6 +533,48 @@ mod tests {
         let t = Propulsion::ThrottleThrust { max_thrust_n: 100.0, density_exponent: 0.8 };
         let (f, q) = t.thrust_and_torque(1.225 * 0.5, 30.0, 0.5);
         assert!((f - 50.0 * 0.5_f64.powf(0.8)).abs() < 1e-12 && q == 0.0);
+    }
+
+    /// McLain's motor and propeller with the revised Aerosonde's parameters: at the operating
+    /// point the motor torque equals the propeller torque; thrust falls with airspeed and
+    /// rises with throttle; the airframe feels -Q; at zero voltage the windmilling propeller
+    /// is a drag.
+    #[test]
+    fn motor_propeller_operating_point() {
+        use std::f64::consts::PI;
+        let kv = 60.0 / (2.0 * PI * 145.0);
+        let m = MotorPropeller {
+            diameter_m: 0.508,
+            max_voltage_v: 44.4,
+            kv_vs_per_rad: kv,
+            kq_nm_per_a: kv,
+            resistance_ohm: 0.042,
+            no_load_current_a: 1.5,
+            c_t: [0.09357, -0.06044, -0.1079],
+            c_q: [0.005230, 0.004970, -0.01664],
+        };
+        let rho = 1.2682;
+        for (v, dt) in [(0.0, 1.0), (25.0, 0.676775), (30.0, 0.9), (10.0, 0.3)] {
+            let (omega, thrust, torque) = m.operating_point(rho, v, dt);
+            let motor = kv * ((44.4 * dt - kv * omega) / 0.042 - 1.5);
+            assert!((motor - torque).abs() < 1e-9 * motor.abs().max(1.0), "{v} {dt}: {motor} vs {torque}");
+            let j = 2.0 * PI * v / (omega * 0.508);
+            let ct = 0.09357 - 0.06044 * j - 0.1079 * j * j;
+            assert!((thrust - rho * 0.508_f64.powi(4) * ct * omega * omega / (4.0 * PI * PI)).abs() < 1e-9);
+            let p = Propulsion::MotorPropeller(m);
+            let (f, q) = p.thrust_and_torque(rho, v, dt);
+            assert!(f == thrust && q == -torque);
+        }
+        // Static thrust at full power: about 92 N, 6800 rpm.
+        let (omega, thrust, _) = m.operating_point(rho, 0.0, 1.0);
+        assert!(
+            (60.0..130.0).contains(&thrust) && (500.0..900.0).contains(&omega),
+            "{thrust} N, {omega} rad/s"
+        );
+        let at = |v: f64, dt: f64| m.operating_point(rho, v, dt).1;
+        assert!(at(20.0, 0.8) > at(25.0, 0.8) && at(25.0, 0.8) > at(25.0, 0.7));
+        let (omega0, drag, _) = m.operating_point(rho, 25.0, 0.0);
+        assert!(omega0 > 0.0 && drag < 0.0, "windmilling: {omega0} rad/s, {drag} N");
     }
 
     #[test]

@@ -33,7 +33,7 @@
 mod aircraft;
 mod axisymmetric;
 
-pub use aircraft::{Aircraft, Drag, DragShape, Lateral, Lift, Pitch, Propulsion, Stall};
+pub use aircraft::{Aircraft, Drag, DragShape, Lateral, Lift, MotorPropeller, Pitch, Propulsion, Stall};
 pub use axisymmetric::{AxiCoefficients, Axisymmetric, MachTable};
 
 use crate::math::{Vec3, norm};

@@ -11,7 +11,7 @@
 
 use crate::aero::{
     Aero, Aircraft, AxiCoefficients, Axisymmetric, ControlChannel, ControlSchedule, Drag, DragShape, Lateral,
-    Lift, MachTable, Pitch, Propulsion, Stall,
+    Lift, MachTable, MotorPropeller, Pitch, Propulsion, Stall,
 };
 use crate::plan::resolve::{Invalid, bad, check, non_negative, positive};
 use crate::spec::aero::{
@@ -235,6 +235,27 @@ fn resolve_aircraft(s: &AircraftSpec, path: &str) -> Result<Aircraft, Invalid> {
                 k_tp: finite(&pp("k_tp"), p.k_tp)?,
                 k_omega: non_negative(&pp("k_omega"), p.k_omega)?,
             }
+        }
+        Some(PropulsionSpec::MotorPropeller(m)) => {
+            let pp = |k: &str| format!("{path}.propulsion.{k}");
+            let coefficients = |k: &str, c: [f64; 3]| -> Result<[f64; 3], Invalid> {
+                for (i, v) in c.iter().enumerate() {
+                    finite(&format!("{}[{i}]", pp(k)), *v)?;
+                }
+                Ok(c)
+            };
+            let c_q = coefficients("c_q", m.c_q)?;
+            positive(&format!("{}[0]", pp("c_q")), c_q[0])?;
+            Propulsion::MotorPropeller(MotorPropeller {
+                diameter_m: positive(&pp("diameter_m"), m.diameter_m)?,
+                max_voltage_v: non_negative(&pp("max_voltage_v"), m.max_voltage_v)?,
+                kv_vs_per_rad: positive(&pp("kv_vs_per_rad"), m.kv_vs_per_rad)?,
+                kq_nm_per_a: positive(&pp("kq_nm_per_a"), m.kq_nm_per_a)?,
+                resistance_ohm: positive(&pp("resistance_ohm"), m.resistance_ohm)?,
+                no_load_current_a: non_negative(&pp("no_load_current_a"), m.no_load_current_a)?,
+                c_t: coefficients("c_t", m.c_t)?,
+                c_q,
+            })
         }
         Some(PropulsionSpec::ThrottleThrust(t)) => Propulsion::ThrottleThrust {
             max_thrust_n: non_negative(&format!("{path}.propulsion.max_thrust_n"), t.max_thrust_n)?,
@@ -522,6 +543,14 @@ controls:
                     "{BRICK}propulsion: {{model: beard_propeller, prop_area_m2: 0, c_prop: 1, k_motor: 80}}\n"
                 ),
                 "vehicle.aero.propulsion.prop_area_m2",
+            ),
+            (
+                format!(
+                    "{BRICK}propulsion: {{model: motor_propeller, diameter_m: 0.5, max_voltage_v: 44, \
+                     kv_vs_per_rad: 0.066, kq_nm_per_a: 0.066, resistance_ohm: 0.04, no_load_current_a: 1.5, \
+                     c_t: [0.09, -0.06, -0.1], c_q: [0, 0.005, -0.017]}}\n"
+                ),
+                "vehicle.aero.propulsion.c_q[0]",
             ),
             (format!("{BRICK}controls: {{throttle: 1.5}}\n"), "vehicle.aero.controls.throttle"),
             (

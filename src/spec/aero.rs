@@ -372,6 +372,10 @@ pub struct DragPolarSpec {
 /// ```yaml
 /// propulsion: { model: beard_propeller, prop_area_m2: 0.2027, c_prop: 1.0, k_motor: 80 }
 /// propulsion: { model: throttle_thrust, max_thrust_n: 60, density_exponent: 1.0 }
+/// propulsion: { model: motor_propeller, diameter_m: 0.508, max_voltage_v: 44.4,
+///               kv_vs_per_rad: 0.065852, kq_nm_per_a: 0.065852, resistance_ohm: 0.042,
+///               no_load_current_a: 1.5, c_t: [0.09357, -0.06044, -0.1079],
+///               c_q: [0.005230, 0.004970, -0.01664] }
 /// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "model", rename_all = "snake_case")]
@@ -380,6 +384,10 @@ pub enum PropulsionSpec {
     /// F = 1/2 rho S_prop C_prop [(k_motor delta_t)^2 - V^2] along body x, and the torque
     /// -k_Tp (k_Omega delta_t)^2 about body x.
     BeardPropeller(BeardPropellerSpec),
+    /// McLain's DC motor and propeller: the propeller speed balances motor and propeller
+    /// torque at the voltage max_voltage_v delta_t; thrust and torque coefficients are
+    /// quadratic in the advance ratio J = 2 pi V / (Omega D).
+    MotorPropeller(MotorPropellerSpec),
     /// T = max_thrust_n delta_t (rho / 1.225)^density_exponent along body x.
     ThrottleThrust(ThrottleThrustSpec),
 }
@@ -400,6 +408,28 @@ pub struct BeardPropellerSpec {
     /// Propeller speed at full throttle k_Omega (rad/s); default 0.
     #[serde(default)]
     pub k_omega: f64,
+}
+
+/// McLain's DC motor and propeller.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotorPropellerSpec {
+    /// Propeller diameter D.
+    pub diameter_m: f64,
+    /// Motor voltage at full throttle V_max (battery voltage).
+    pub max_voltage_v: f64,
+    /// Back-EMF constant K_V in V s/rad (60 / (2 pi KV_rpm_per_volt)).
+    pub kv_vs_per_rad: f64,
+    /// Torque constant K_Q in N m/A (equal to K_V in SI units for an ideal motor).
+    pub kq_nm_per_a: f64,
+    /// Winding resistance R.
+    pub resistance_ohm: f64,
+    /// No-load current i_0.
+    pub no_load_current_a: f64,
+    /// Thrust coefficient C_T(J) = c_t[0] + c_t[1] J + c_t[2] J^2.
+    pub c_t: [f64; 3],
+    /// Torque coefficient C_Q(J) = c_q[0] + c_q[1] J + c_q[2] J^2.
+    pub c_q: [f64; 3],
 }
 
 /// Thrust proportional to throttle and a power of the density ratio.
