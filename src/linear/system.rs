@@ -48,37 +48,8 @@ pub const NU: usize = 4;
 /// ([`crate::sim::control::STATE_NAMES`]), which is defined beside the simulation that uses it.
 pub use crate::sim::control::STATE_NAMES as STATES;
 
-/// Indices of the states.
-pub mod ix {
-    /// u.
-    pub const U: usize = 0;
-    /// w.
-    pub const W: usize = 1;
-    /// q.
-    pub const Q: usize = 2;
-    /// theta.
-    pub const THETA: usize = 3;
-    /// Altitude.
-    pub const ALT: usize = 4;
-    /// v.
-    pub const V: usize = 5;
-    /// p.
-    pub const P: usize = 6;
-    /// r.
-    pub const R: usize = 7;
-    /// phi.
-    pub const PHI: usize = 8;
-    /// psi.
-    pub const PSI: usize = 9;
-    /// North.
-    pub const NORTH: usize = 10;
-    /// East.
-    pub const EAST: usize = 11;
-    /// The longitudinal states.
-    pub const LONGITUDINAL: std::ops::Range<usize> = 0..5;
-    /// The lateral-directional states.
-    pub const LATERAL: std::ops::Range<usize> = 5..10;
-}
+/// Indices of the states (defined with the state names, beside the flight computer).
+pub use crate::sim::control::ix;
 
 /// Names of the time derivatives of the states, in state order.
 pub const STATE_DERIVATIVES: [&str; NX] = [

@@ -64,14 +64,39 @@ pub const STATE_NAMES: [&str; NX] = [
     "east_m",
 ];
 
-const Q: usize = 2;
-const THETA: usize = 3;
-const ALT: usize = 4;
-const R: usize = 7;
-const PHI: usize = 8;
-const PSI: usize = 9;
-const NORTH: usize = 10;
-const EAST: usize = 11;
+/// Indices of the states.
+pub mod ix {
+    /// u.
+    pub const U: usize = 0;
+    /// w.
+    pub const W: usize = 1;
+    /// q.
+    pub const Q: usize = 2;
+    /// theta.
+    pub const THETA: usize = 3;
+    /// Altitude.
+    pub const ALT: usize = 4;
+    /// v.
+    pub const V: usize = 5;
+    /// p.
+    pub const P: usize = 6;
+    /// r.
+    pub const R: usize = 7;
+    /// phi.
+    pub const PHI: usize = 8;
+    /// psi.
+    pub const PSI: usize = 9;
+    /// North.
+    pub const NORTH: usize = 10;
+    /// East.
+    pub const EAST: usize = 11;
+    /// The longitudinal states.
+    pub const LONGITUDINAL: std::ops::Range<usize> = 0..5;
+    /// The lateral-directional states.
+    pub const LATERAL: std::ops::Range<usize> = 5..10;
+}
+
+use ix::{ALT, EAST, NORTH, PHI, PSI, Q, R, THETA};
 
 /// Names of the control channels (aircraft), in the order of [`Controls`].
 pub const CHANNEL_NAMES: [&str; 4] = ["elevator", "aileron", "rudder", "throttle"];
