@@ -355,3 +355,53 @@ fn ziegler_nichols_on_the_aerosonde_pitch_loop() {
     assert!(ku < 0.0 && ku.abs() > 2.0 * 1.44407, "{ku}");
     assert!(t.contains("elevator <- q_radps: no ultimate gain"));
 }
+
+/// Summaries of the first `n` runs of the canard-autopilot campaign with `overrides`.
+fn projectile_runs(n: u64, overrides: &[(&str, &str)]) -> Vec<sortie::sim::Summary> {
+    let ov: Vec<(String, String)> = overrides.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+    let loaded = load_campaign(&campaign("projectile_122mm_autopilot.yaml"), &ov).unwrap();
+    (0..n)
+        .map(|i| {
+            let mut inp = loaded.plan.run(i).inputs.unwrap();
+            inp.trajectory_every_s = None;
+            simulate(&inp).unwrap().summary
+        })
+        .collect()
+}
+
+/// The seed-003 projectile with canard misalignment (campaigns/projectile_122mm_autopilot.yaml):
+/// without roll damping it spins up open loop to thousands of deg/s; the roll cascade on the
+/// canard mixer's roll channel holds it within a few deg/s. Without the spin the misalignment's
+/// side force no longer averages out, and only the heading loops on the yaw channel bring the
+/// crossrange back below the spinning round's.
+#[test]
+fn canard_autopilot_holds_the_roll_of_the_seed_003_projectile() {
+    let n = 6;
+    let open = projectile_runs(n, &[("control", "null")]);
+    let roll_only = projectile_runs(n, &[("control.pid", &serde_json::to_string(&roll_loops()).unwrap())]);
+    let closed = projectile_runs(n, &[]);
+    let max_p =
+        |r: &[sortie::sim::Summary]| r.iter().map(|s| s.max_abs_rates_dps.unwrap()[0]).fold(0.0, f64::max);
+    let rms_cross = |r: &[sortie::sim::Summary]| {
+        (r.iter().map(|s| s.impact_crossrange_m.unwrap().powi(2)).sum::<f64>() / r.len() as f64).sqrt()
+    };
+    for (name, r) in
+        [("open loop", &open), ("roll loops only", &roll_only), ("roll and heading loops", &closed)]
+    {
+        println!("{name:>22}: max |p| {:8.1} deg/s, RMS crossrange {:6.1} m", max_p(r), rms_cross(r));
+    }
+    assert!(max_p(&open) > 1000.0);
+    assert!(max_p(&roll_only) < 20.0 && max_p(&closed) < 20.0);
+    assert!(rms_cross(&roll_only) > 2.0 * rms_cross(&open));
+    assert!(rms_cross(&closed) < rms_cross(&roll_only) / 3.0);
+}
+
+/// The roll cascade of the autopilot campaign alone (its first two loops).
+fn roll_loops() -> serde_json::Value {
+    serde_json::json!([
+        {"name": "roll_angle", "measure": "phi_rad", "output_to": "roll_rate", "kp": 2.0, "ki": 0.1,
+         "setpoint": 0.0, "output_min": -10.0, "output_max": 10.0},
+        {"name": "roll_rate", "measure": "p_radps", "output": "roll", "kp": 0.003, "ki": 0.003,
+         "setpoint": 0.0, "output_min": -0.4363, "output_max": 0.4363}
+    ])
+}

@@ -260,6 +260,9 @@ pub fn lincov(inp: &RunInputs, opts: &LinCovOptions) -> Result<LinCov, LinearErr
             "lincov linearises state feedback and actuators; PID loops are not supported".into(),
         ));
     }
+    if law.as_ref().is_some_and(|l| l.mixer != crate::sim::control::Mixer::Direct) {
+        return Err(LinearError("lincov supports aircraft control laws only (not canard mixing)".into()));
+    }
     if !(opts.node_s > 0.0 && opts.step_s > 0.0 && opts.step_s <= opts.node_s) {
         return Err(LinearError("lincov needs 0 < step_s <= node_s".into()));
     }

@@ -159,10 +159,15 @@ pub fn resolve(doc: &RunDoc, trajectory_every_s: Option<f64>) -> Result<RunInput
     })
     .and_then(|mut inputs| {
         if let Some(c) = &doc.control {
-            if model != ModelKind::RigidBody || !inputs.vehicle.aero.is_aircraft() {
-                return bad("control", "a control law needs model six_dof and an aircraft aero model");
-            }
-            let mut law = super::resolve_control::resolve_control(c)?;
+            let mixer = crate::sim::control::Mixer::for_aero(&inputs.vehicle.aero)
+                .filter(|_| model == ModelKind::RigidBody);
+            let Some(mixer) = mixer else {
+                return bad(
+                    "control",
+                    "a control law needs model six_dof and an aircraft or axisymmetric (canard) aero model",
+                );
+            };
+            let mut law = super::resolve_control::resolve_control(c, mixer)?;
             if inputs.trim.is_some() {
                 // The trimmed start state is the reference of the feedback.
                 let l = &inputs.launch;

@@ -2,18 +2,20 @@
 //! (`control.pid[2].kp`, `control.feedback.aileron.phi_rad`, `control.actuators.elevator`).
 
 use super::resolve::{Invalid, bad, check, non_negative, positive};
-use crate::sim::control::{Actuator, CHANNEL_NAMES, ControlLaw, Measure, PidLoop, PidOutput, STATE_NAMES};
+use crate::sim::control::{Actuator, ControlLaw, Measure, Mixer, PidLoop, PidOutput, STATE_NAMES};
 use crate::spec::control::ControlSpec;
 
-fn channel(path: &str, name: &str) -> Result<usize, Invalid> {
-    CHANNEL_NAMES.iter().position(|c| *c == name).map_or_else(
-        || bad(path, format!("unknown control channel `{name}` (one of {})", CHANNEL_NAMES.join(", "))),
-        Ok,
-    )
-}
-
-/// The control law of `c`.
-pub fn resolve_control(c: &ControlSpec) -> Result<ControlLaw, Invalid> {
+/// The control law of `c` for a vehicle whose controls the channels reach through `mixer`
+/// (aircraft: direct; canards: roll, pitch, yaw, squeeze).
+pub fn resolve_control(c: &ControlSpec, mixer: Mixer) -> Result<ControlLaw, Invalid> {
+    let names = mixer.channel_names();
+    let channel = |path: &str, name: &str| -> Result<usize, Invalid> {
+        names.iter().position(|c| *c == name).map_or_else(
+            || bad(path, format!("unknown control channel `{name}` (one of {})", names.join(", "))),
+            Ok,
+        )
+    };
+    let is_throttle = |i: usize| mixer == Mixer::Direct && i == 3;
     let rate = positive("control.sample_rate_hz", c.sample_rate_hz)?;
     let mut feedback = Vec::new();
     for (ch, row) in &c.feedback {
@@ -78,7 +80,7 @@ pub fn resolve_control(c: &ControlSpec) -> Result<ControlLaw, Invalid> {
     for (ch, a) in &c.actuators {
         let path = format!("control.actuators.{ch}");
         let i = channel(&path, ch)?;
-        let throttle = i == 3;
+        let throttle = is_throttle(i);
         let (surface_keys, throttle_keys) = (
             a.rate_limit_dps.is_some() || a.limit_deg.is_some(),
             a.rate_limit_per_s.is_some() || a.min.is_some() || a.max.is_some(),
@@ -116,5 +118,5 @@ pub fn resolve_control(c: &ControlSpec) -> Result<ControlLaw, Invalid> {
         };
         actuators[i] = Some(act);
     }
-    Ok(ControlLaw { sample_s: 1.0 / rate, feedback, pids, actuators, reference: None })
+    Ok(ControlLaw { sample_s: 1.0 / rate, feedback, pids, actuators, mixer, reference: None })
 }

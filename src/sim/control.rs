@@ -1,8 +1,11 @@
-//! The flight computer of a 6-DOF aircraft: a discrete-time control law with zero-order hold,
+//! The flight computer of a 6-DOF vehicle: a discrete-time control law with zero-order hold,
 //! and first-order actuators with rate and position limits.
 //!
 //! The computer samples the state at t_k = k T (T = 1 / sample rate) and commands each of the
-//! four control channels (aircraft: elevator, aileron, rudder in rad, throttle 0..1):
+//! four control channels (aircraft: elevator, aileron, rudder in rad, throttle 0..1; canard
+//! body of revolution: the roll, pitch and yaw commands of seed 003's mixer and a squeeze mode,
+//! in rad of canard deflection, mixed into the four canards after the actuators, [`Mixer`];
+//! seed 003's autopilot is a cascade of PID loops on these commands):
 //!
 //! ```text
 //! c_k = u_sched(t_k) - K (x_k - x_ref(t_k)) + sum of the PID outputs on that channel
@@ -98,8 +101,73 @@ pub mod ix {
 
 use ix::{ALT, EAST, NORTH, PHI, PSI, Q, R, THETA};
 
-/// Names of the control channels (aircraft), in the order of [`Controls`].
+/// Names of the control channels of an aircraft, in the order of [`Controls`].
 pub const CHANNEL_NAMES: [&str; 4] = ["elevator", "aileron", "rudder", "throttle"];
+
+/// Names of the control channels of a canard-controlled body of revolution: the roll, pitch
+/// and yaw commands of seed 003's mixer and the fourth, "squeeze", mode that completes them
+/// to the four canards (see [`Mixer::Canards`]).
+pub const CANARD_CHANNEL_NAMES: [&str; 4] = ["roll", "pitch", "yaw", "squeeze"];
+
+/// How the computer's four channels map to the vehicle's [`Controls`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Mixer {
+    /// The channels are the controls (aircraft: elevator, aileron, rudder, throttle).
+    #[default]
+    Direct,
+    /// Channels (roll, pitch, yaw, squeeze) to canard deflections: delta_1 = roll - pitch +
+    /// squeeze, delta_2 = roll - yaw - squeeze, delta_3 = roll + pitch + squeeze,
+    /// delta_4 = roll + yaw - squeeze ([`Controls::canards_from_commands`] plus the squeeze
+    /// mode, which gives no net force or moment, only canard drag; it makes the map one to
+    /// one, so that scheduled canard deflections have channel values).
+    Canards,
+}
+
+impl Mixer {
+    /// The mixer of a control law on `aero`: canards for a body of revolution, direct for
+    /// an aircraft; None for a vehicle without aerodynamic controls.
+    #[must_use]
+    pub fn for_aero(aero: &crate::aero::Aero) -> Option<Self> {
+        match aero {
+            crate::aero::Aero::Aircraft(_) => Some(Self::Direct),
+            crate::aero::Aero::Axisymmetric(_) => Some(Self::Canards),
+            crate::aero::Aero::None => None,
+        }
+    }
+
+    /// The controls of channel values `c`.
+    #[must_use]
+    pub fn to_controls(self, c: [f64; 4]) -> [f64; 4] {
+        match self {
+            Self::Direct => c,
+            Self::Canards => {
+                let [roll, pitch, yaw, squeeze] = c;
+                [roll - pitch + squeeze, roll - yaw - squeeze, roll + pitch + squeeze, roll + yaw - squeeze]
+            }
+        }
+    }
+
+    /// The channel values of controls `u` (the inverse of [`Mixer::to_controls`]).
+    #[must_use]
+    pub fn to_channels(self, u: [f64; 4]) -> [f64; 4] {
+        match self {
+            Self::Direct => u,
+            Self::Canards => {
+                let [d1, d2, d3, d4] = u;
+                [(d1 + d2 + d3 + d4) / 4.0, (d3 - d1) / 2.0, (d4 - d2) / 2.0, (d1 - d2 + d3 - d4) / 4.0]
+            }
+        }
+    }
+
+    /// The channel names.
+    #[must_use]
+    pub fn channel_names(self) -> [&'static str; 4] {
+        match self {
+            Self::Direct => CHANNEL_NAMES,
+            Self::Canards => CANARD_CHANNEL_NAMES,
+        }
+    }
+}
 
 /// What a PID loop measures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -183,6 +251,8 @@ pub struct ControlLaw {
     pub pids: Vec<PidLoop>,
     /// Actuator of each channel.
     pub actuators: [Option<Actuator>; 4],
+    /// From channels to controls.
+    pub mixer: Mixer,
     /// The reference steady flight at t = 0: the state and its velocity over the ground (NED,
     /// m/s); set from the trim when the run is trimmed, so that a start disturbed from the trim
     /// is flown back to it. None: the run's own initial state.
@@ -190,7 +260,8 @@ pub struct ControlLaw {
 }
 
 impl ControlLaw {
-    /// The feedback gain matrix K (4 x 12, rows the channels, columns [`STATE_NAMES`]).
+    /// The feedback gain matrix K (4 x 12, rows the channels, columns [`STATE_NAMES`]; the
+    /// channels are the controls when the mixer is [`Mixer::Direct`]).
     #[must_use]
     pub fn gain_matrix(&self) -> [[f64; NX]; 4] {
         let mut k = [[0.0; NX]; 4];
@@ -321,7 +392,7 @@ impl FlightComputer {
                 ..PidState::default()
             })
             .collect();
-        let mut position = u0.0;
+        let mut position = law.mixer.to_channels(u0.0);
         for (p, a) in position.iter_mut().zip(&law.actuators) {
             if let Some(a) = a {
                 *p = p.clamp(a.min, a.max);
@@ -354,7 +425,7 @@ impl FlightComputer {
     /// advancing the PID states.
     fn command(&mut self, t_s: f64, s: &Sensed, u_sched: &Controls) -> [f64; 4] {
         let x_ref = self.reference(t_s);
-        let mut c = u_sched.0;
+        let mut c = self.law.mixer.to_channels(u_sched.0);
         for (ch, row) in c.iter_mut().zip(&self.k_gain) {
             for i in 0..NX {
                 if row[i] != 0.0 {
@@ -443,7 +514,9 @@ impl FlightComputer {
         }
         self.position = to;
         self.next_k += 1;
-        ControlSegment { t0_s: t_s, dt_s: t_samp, from: seg_from, to }
+        // The mixer is linear: mixing the ends mixes every point of the segment.
+        let mix = |c| self.law.mixer.to_controls(c);
+        ControlSegment { t0_s: t_s, dt_s: t_samp, from: mix(seg_from), to: mix(to) }
     }
 }
 
@@ -459,7 +532,56 @@ mod tests {
     }
 
     fn law(pids: Vec<PidLoop>, actuators: [Option<Actuator>; 4]) -> ControlLaw {
-        ControlLaw { sample_s: 0.01, feedback: vec![], pids, actuators, reference: None }
+        ControlLaw {
+            sample_s: 0.01,
+            feedback: vec![],
+            pids,
+            actuators,
+            mixer: Mixer::Direct,
+            reference: None,
+        }
+    }
+
+    /// The canard mixer is seed 003's (Controls::canards_from_commands) plus the squeeze mode,
+    /// and its inverse is exact; the computer's segments are in canard deflections.
+    #[test]
+    fn canard_mixer_round_trip_and_segments() {
+        let c = [0.01, -0.02, 0.03, 0.004];
+        let u = Mixer::Canards.to_controls(c);
+        let seed = Controls::canards_from_commands(0.01, -0.02, 0.03).0;
+        for i in 0..4 {
+            assert!((u[i] - seed[i] - [0.004, -0.004, 0.004, -0.004][i]).abs() < 1e-15);
+        }
+        let back = Mixer::Canards.to_channels(u);
+        assert!(back.iter().zip(&c).all(|(a, b)| (a - b).abs() < 1e-15));
+        assert_eq!(Mixer::Direct.to_controls(c), c);
+        // A proportional roll-rate loop on the roll channel moves all four canards alike.
+        let mut l = law(
+            vec![PidLoop {
+                measure: Measure::State(6),
+                output: PidOutput::Channel(0),
+                kp: 0.1,
+                ki: 0.0,
+                kd: 0.0,
+                derivative_filter_s: 0.0,
+                output_min: f64::NEG_INFINITY,
+                output_max: f64::INFINITY,
+                setpoint: Some(0.0),
+                step: None,
+            }],
+            [None; 4],
+        );
+        l.mixer = Mixer::Canards;
+        let sched = Controls([0.001, 0.0, 0.001, 0.0]);
+        let mut s = sensed(0.0);
+        s.x[6] = 0.5;
+        let mut fc = FlightComputer::new(&l, &s, [40.0, 0.0, 0.0], &sched);
+        let seg = fc.update(0.0, &s, &sched);
+        // Scheduled: roll 0.0005, pitch 0, yaw 0, squeeze 0.0005; plus roll -0.05.
+        let want = Mixer::Canards.to_controls([0.0005 - 0.05, 0.0, 0.0, 0.0005]);
+        for (i, w) in want.iter().enumerate() {
+            assert!((seg.to[i] - w).abs() < 1e-15 && (seg.at(0.0).0[i] - w).abs() < 1e-15);
+        }
     }
 
     #[test]
