@@ -7,11 +7,17 @@
 //! held constant between nodes. It is driven by the turbulence components g = (u_g, v_g, w_g,
 //! p_g, q_g, r_g) in the turbulence axes of the simulation through the gust matrix
 //! G = df/dg ([`super::LinearModel::gust`], central differences of the same model with the
-//! sample applied as the simulation applies it). The loop is closed by the state feedback of the
-//! run's control law (du = -K dx) through first-order actuators (d delta' = (-K dx - d delta) /
-//! tau) where the law has them: a continuous approximation of the sampled flight computer
-//! (its sample-and-hold delay T/2 and the actuator rate and position limits are left out).
-//! PID loops are not linearised (an error).
+//! sample applied as the simulation applies it). The loop is closed by the run's control law
+//! through first-order actuators (d delta' = (c - d delta) / tau) where the law has them: the
+//! state feedback c = -K dx plus the PID loops, each output kp e + ki I + kd d with e the
+//! deviation of the measurement (and of an outer loop's output in a cascade), I' = e an
+//! augmented state when ki != 0, and d = -xi' the derivative on the measurement filtered by
+//! xi' = (m - xi) / tau, tau = tau_d + T/2 (the sampled difference lags by half a sample), an
+//! augmented state when kd != 0. An airspeed measurement includes the gusts (the gust
+//! observation matrix of [`super::LinearModel`]). This is a continuous approximation of the
+//! sampled flight computer: its sample-and-hold delay T/2, the actuator rate and position
+//! limits and the PID output limits are left out; set-point steps act through the nominal.
+//! Canard laws (a [`crate::sim::control::Mixer::Canards`]) are refused.
 //!
 //! The Dryden shaping filters (MIL-F-8785C forms; the MIL-HDBK-1797 form is the same spectrum)
 //! are augmented states in time, for airspeed V and scale lengths L (8785C symbols), tau = L / V,
@@ -43,9 +49,10 @@
 //! Units SI; the cross-track deviation is -sin(chi) north + cos(chi) east with chi the launch
 //! azimuth. Pure: no files, clocks or printing.
 
-use super::system::{NX, ix};
-use super::{LinearError, Options, linearize};
+use super::system::{NX, OUTPUTS, ix};
+use super::{LinearError, LinearModel, Options, linearize};
 use crate::sim::RunInputs;
+use crate::sim::control::{ControlLaw, Measure, PidLoop, PidOutput};
 use crate::wind::turbulence::{TurbulenceForm, milspec};
 use nalgebra::DMatrix;
 
@@ -244,6 +251,168 @@ fn source_masks() -> [([bool; 4], [bool; 6]); 12] {
     ]
 }
 
+/// The layout and the linearised flight computer of the augmented state
+/// z = (x, actuator positions, PID integrals, PID derivative filters, shaping filters).
+struct ClosedLoop {
+    /// State feedback gains, rows the channels.
+    k_gain: [[f64; NX]; 4],
+    /// (channel, time constant) of each lagging actuator, in z order.
+    acts: Vec<(usize, f64)>,
+    /// The PID loops.
+    pids: Vec<PidLoop>,
+    /// z index of each loop's integral (loops with ki != 0).
+    integral: Vec<Option<usize>>,
+    /// z index and time constant of each loop's derivative filter (loops with kd != 0).
+    filter: Vec<Option<(usize, f64)>>,
+    /// First shaping-filter index.
+    filters: usize,
+    /// Size of z.
+    n: usize,
+}
+
+impl ClosedLoop {
+    fn new(law: Option<&ControlLaw>) -> Self {
+        let k_gain = law.map_or([[0.0; NX]; 4], ControlLaw::gain_matrix);
+        let acts: Vec<(usize, f64)> = law
+            .map(|l| {
+                l.actuators
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(i, a)| {
+                        a.filter(|a| a.time_constant_s > 0.0).map(|a| (i, a.time_constant_s))
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        let pids = law.map(|l| l.pids.clone()).unwrap_or_default();
+        let sample_s = law.map_or(0.0, |l| l.sample_s);
+        let mut next = NX + acts.len();
+        let integral = pids
+            .iter()
+            .map(|p| {
+                (p.ki != 0.0).then(|| {
+                    next += 1;
+                    next - 1
+                })
+            })
+            .collect();
+        // The sampled derivative -(m_k - m_k-1) / T lags by T / 2: the continuous filter's
+        // time constant is tau_d + T / 2.
+        let filter = pids
+            .iter()
+            .map(|p| {
+                (p.kd != 0.0).then(|| {
+                    next += 1;
+                    (next - 1, p.derivative_filter_s + 0.5 * sample_s)
+                })
+            })
+            .collect();
+        Self { k_gain, acts, pids, integral, filter, filters: next, n: next + NF }
+    }
+
+    /// The closed-loop matrix F of z' = F z + (noise) about the linear model `lm`, with the
+    /// shaping filters (`af`, output map `cf`) feeding the gust components `comps` to the
+    /// aircraft's dynamics and to its airspeed measurement.
+    fn matrix(
+        &self,
+        lm: &LinearModel,
+        af: &DMatrix<f64>,
+        cf: &DMatrix<f64>,
+        comps: &[bool; 6],
+    ) -> DMatrix<f64> {
+        let n = self.n;
+        let off = self.filters;
+        // The gust components as rows over z.
+        let gust_rows =
+            DMatrix::from_fn(6, n, |g, j| if comps[g] && j >= off { cf[(g, j - off)] } else { 0.0 });
+        let airspeed = OUTPUTS.iter().position(|o| *o == "airspeed_mps").expect("an airspeed output");
+        let measure = |m: Measure| -> DMatrix<f64> {
+            let mut row = DMatrix::zeros(1, n);
+            match m {
+                Measure::State(i) => row[(0, i)] = 1.0,
+                Measure::Airspeed => {
+                    for j in 0..NX {
+                        row[(0, j)] = lm.c[(airspeed, j)];
+                    }
+                    for g in 0..6 {
+                        row += gust_rows.row(g) * lm.gust_outputs[(airspeed, g)];
+                    }
+                }
+            }
+            row
+        };
+        let mut f = DMatrix::zeros(n, n);
+        // Channel commands: -K dx plus the PID outputs (set points fixed: deviations only).
+        let mut cmd = DMatrix::zeros(4, n);
+        for (ch, krow) in self.k_gain.iter().enumerate() {
+            for j in 0..NX {
+                cmd[(ch, j)] = -krow[j];
+            }
+        }
+        let mut extra: Vec<DMatrix<f64>> = vec![DMatrix::zeros(1, n); self.pids.len()];
+        for (j, p) in self.pids.iter().enumerate() {
+            let m = measure(p.measure);
+            let e = &extra[j] - &m;
+            let mut out = &e * p.kp;
+            if let Some(i) = self.integral[j] {
+                out[(0, i)] += p.ki;
+                f.row_mut(i).copy_from(&e);
+            }
+            if let Some((xi, tau)) = self.filter[j] {
+                // xi' = (m - xi) / tau; the derivative on the measurement is -xi'.
+                let mut rate = &m / tau;
+                rate[(0, xi)] -= 1.0 / tau;
+                out -= &rate * p.kd;
+                f.row_mut(xi).copy_from(&rate);
+            }
+            match p.output {
+                PidOutput::Channel(ch) => {
+                    let row = cmd.row(ch) + &out;
+                    cmd.row_mut(ch).copy_from(&row);
+                }
+                PidOutput::Loop(l) => extra[l] += &out,
+            }
+        }
+        // The aircraft: A, the controls (through their actuators or directly), the gusts.
+        for i in 0..NX {
+            for j in 0..NX {
+                f[(i, j)] = lm.a[(i, j)];
+            }
+        }
+        for ch in 0..4 {
+            match self.acts.iter().position(|(c, _)| *c == ch) {
+                Some(k) => {
+                    let (col, tau) = (NX + k, self.acts[k].1);
+                    for i in 0..NX {
+                        f[(i, col)] += lm.b[(i, ch)];
+                    }
+                    let row = cmd.row(ch) / tau;
+                    f.row_mut(col).copy_from(&row);
+                    f[(col, col)] -= 1.0 / tau;
+                }
+                None => {
+                    for i in 0..NX {
+                        let row = f.row(i) + cmd.row(ch) * lm.b[(i, ch)];
+                        f.row_mut(i).copy_from(&row);
+                    }
+                }
+            }
+        }
+        for i in 0..NX {
+            for g in 0..6 {
+                let row = f.row(i) + gust_rows.row(g) * lm.gust[(i, g)];
+                f.row_mut(i).copy_from(&row);
+            }
+        }
+        for i in 0..NF {
+            for j in 0..NF {
+                f[(off + i, off + j)] = af[(i, j)];
+            }
+        }
+        f
+    }
+}
+
 /// The LinCov analysis of the run `inp` (its turbulence, steady wind and control law).
 pub fn lincov(inp: &RunInputs, opts: &LinCovOptions) -> Result<LinCov, LinearError> {
     let turb = inp
@@ -255,11 +424,6 @@ pub fn lincov(inp: &RunInputs, opts: &LinCovOptions) -> Result<LinCov, LinearErr
         return Err(LinearError("lincov supports the Dryden turbulence forms only".into()));
     }
     let law = inp.control.clone();
-    if law.as_ref().is_some_and(|l| !l.pids.is_empty()) {
-        return Err(LinearError(
-            "lincov linearises state feedback and actuators; PID loops are not supported".into(),
-        ));
-    }
     if law.as_ref().is_some_and(|l| l.mixer != crate::sim::control::Mixer::Direct) {
         return Err(LinearError("lincov supports aircraft control laws only (not canard mixing)".into()));
     }
@@ -273,19 +437,8 @@ pub fn lincov(inp: &RunInputs, opts: &LinCovOptions) -> Result<LinCov, LinearErr
     let end = crate::sim::simulate(&nom).map_err(|e| LinearError(format!("the nominal fails: {e}")))?;
     let end_s = end.summary.flight_time_s;
 
-    let k_gain = law.as_ref().map_or([[0.0; NX]; 4], crate::sim::control::ControlLaw::gain_matrix);
-    let acts: Vec<(usize, f64)> = law
-        .as_ref()
-        .map(|l| {
-            l.actuators
-                .iter()
-                .enumerate()
-                .filter_map(|(i, a)| a.filter(|a| a.time_constant_s > 0.0).map(|a| (i, a.time_constant_s)))
-                .collect()
-        })
-        .unwrap_or_default();
-    let na = acts.len();
-    let n = NX + na + NF;
+    let loop_ = ClosedLoop::new(law.as_ref());
+    let n = loop_.n;
     let masks = source_masks();
     let az = inp.launch.azimuth_rad;
     let (sa, ca) = az.sin_cos();
@@ -319,52 +472,11 @@ pub fn lincov(inp: &RunInputs, opts: &LinCovOptions) -> Result<LinCov, LinearErr
         }
         let sigma = [params.sigma_u_mps, params.sigma_v_mps, params.sigma_w_mps];
         let (af, bf, cf) = filters(speed, sigma, len, turb.span_m);
-        // Closed-loop aircraft with actuators.
-        let mut f_base = DMatrix::zeros(n, n);
-        for i in 0..NX {
-            for j in 0..NX {
-                f_base[(i, j)] = lm.a[(i, j)];
-            }
-        }
-        for (ch, krow) in k_gain.iter().enumerate() {
-            let ai = acts.iter().position(|(c, _)| *c == ch);
-            match ai {
-                Some(k) => {
-                    let tau = acts[k].1;
-                    let col = NX + k;
-                    for i in 0..NX {
-                        f_base[(i, col)] += lm.b[(i, ch)];
-                    }
-                    f_base[(col, col)] = -1.0 / tau;
-                    for j in 0..NX {
-                        f_base[(col, j)] = -krow[j] / tau;
-                    }
-                }
-                None => {
-                    for i in 0..NX {
-                        for j in 0..NX {
-                            f_base[(i, j)] -= lm.b[(i, ch)] * krow[j];
-                        }
-                    }
-                }
-            }
-        }
-        let off = NX + na;
-        for i in 0..NF {
-            for j in 0..NF {
-                f_base[(off + i, off + j)] = af[(i, j)];
-            }
-        }
+        let off = loop_.filters;
         let systems: Vec<(DMatrix<f64>, DMatrix<f64>)> = masks
             .iter()
             .map(|(noise, comps)| {
-                let mut f = f_base.clone();
-                for i in 0..NX {
-                    for j in 0..NF {
-                        let v: f64 = (0..6).filter(|&g| comps[g]).map(|g| lm.gust[(i, g)] * cf[(g, j)]).sum();
-                        f[(i, off + j)] = v;
-                    }
-                }
+                let f = loop_.matrix(&lm, &af, &cf, comps);
                 let mut bq = DMatrix::zeros(n, n);
                 for (k, on) in noise.iter().enumerate() {
                     if *on {

@@ -93,6 +93,9 @@ pub struct LinearModel {
     /// in the turbulence axes, applied as the simulation applies a turbulence sample
     /// ([`system::GUST_INPUTS`]).
     pub gust: DMatrix<f64>,
+    /// Gust observation matrix dy/dg of the observation variables, NY x 6 (the air data
+    /// outputs: airspeed, alpha, beta, Mach, qbar, and the accelerations).
+    pub gust_outputs: DMatrix<f64>,
 }
 
 impl LinearModel {
@@ -221,24 +224,29 @@ pub fn linearize(inp: &RunInputs, opts: &Options) -> Result<LinearModel, LinearE
     if a.iter().chain(b.iter()).chain(c.iter()).chain(d.iter()).any(|v| !v.is_finite()) {
         return Err(LinearError(format!("non-finite Jacobian at t = {t_s} s")));
     }
-    let gust = {
+    let (gust, gust_outputs) = {
         let h = [0.01, 0.01, 0.01, 1e-4, 1e-4, 1e-4];
         let mut g = DMatrix::zeros(NX, system::GUST_INPUTS.len());
+        let mut gy = DMatrix::zeros(system::NY, system::GUST_INPUTS.len());
         for (j, hj) in h.iter().enumerate() {
             let mut d = [0.0; 6];
             d[j] = *hj;
-            let plus = sys.derivative_gust(&x0, &u0, d);
+            let (plus, plus_y) = sys.derivative_gust(&x0, &u0, d);
             d[j] = -hj;
-            let minus = sys.derivative_gust(&x0, &u0, d);
+            let (minus, minus_y) = sys.derivative_gust(&x0, &u0, d);
             for i in 0..NX {
                 g[(i, j)] = (plus[i] - minus[i]) / (2.0 * hj);
             }
+            for i in 0..system::NY {
+                gy[(i, j)] = (plus_y[i] - minus_y[i]) / (2.0 * hj);
+            }
         }
-        g
+        (g, gy)
     };
     let modes = modes::modes(&a);
     Ok(LinearModel {
         gust,
+        gust_outputs,
         time_s: t_s,
         states: system::STATES.to_vec(),
         controls: system::control_names(&nominal.vehicle.aero).to_vec(),

@@ -321,13 +321,14 @@ impl System {
         self.eval(x, u).xdot
     }
 
-    /// The state derivative with a turbulence sample `g` ([`GUST_INPUTS`]) applied as the
-    /// simulation applies one (same axes, same subtraction from the air-relative motion).
-    pub fn derivative_gust(&mut self, x: &[f64], u: &[f64], g: [f64; 6]) -> [f64; NX] {
+    /// The state derivative and the observation variables with a turbulence sample `g`
+    /// ([`GUST_INPUTS`]) applied as the simulation applies one (same axes, same subtraction
+    /// from the air-relative motion).
+    pub fn derivative_gust(&mut self, x: &[f64], u: &[f64], g: [f64; 6]) -> ([f64; NX], [f64; NY]) {
         self.model.gust_override = Some(g);
-        let d = self.eval(x, u).xdot;
+        let e = self.eval(x, u);
         self.model.gust_override = None;
-        d
+        (e.xdot, e.y)
     }
 
     /// The observation variables g(x, u) ([`OUTPUTS`]).
