@@ -31,7 +31,7 @@
 //! exit speed is below V) with the torque -k_Tp (k_Omega delta_t)^2 about body x (eqs.
 //! 4.17-4.18), or T = T_max delta_t (rho / 1.225)^n.
 
-use super::{AirData, ControlSchedule, Controls, Incidence, Loads, rate_factor};
+use super::{AirData, ControlSchedule, Controls, Flow, Loads, alpha_beta, rate_factor};
 
 /// Sea-level standard density of the density ratio of [`Propulsion::ThrottleThrust`].
 pub const RHO_SEA_LEVEL_KGPM3: f64 = 1.225;
@@ -264,12 +264,12 @@ impl Aircraft {
         }
     }
 
-    /// Forces and moments; `inc` is `incidence(air)`, `controls` elevator, aileron, rudder
-    /// (rad) and throttle.
+    /// Forces and moments; `flow` is `flow(air)`, `controls` elevator, aileron, rudder (rad)
+    /// and throttle. Alpha and beta are those of [`super::incidence`].
     #[must_use]
-    pub fn loads(&self, air: &AirData, inc: &Incidence, controls: &Controls) -> Loads {
-        let speed = inc.airspeed_mps;
-        let (alpha, beta) = (inc.alpha_rad, inc.beta_rad);
+    pub fn loads(&self, air: &AirData, flow: &Flow, controls: &Controls) -> Loads {
+        let speed = flow.airspeed_mps;
+        let (alpha, beta) = alpha_beta(air.vel_air_body_mps);
         let [p, q, r] = air.rate_air_body_radps;
         let [de, da, dr, dt] = controls.0;
         let kb = rate_factor(self.span_m, speed, self.min_airspeed_mps);
@@ -293,7 +293,7 @@ impl Aircraft {
         let c_pitch = m.cm0 + m.cm_alpha * alpha + m.cm_q * q_hat + m.cm_de * de;
         let c_yaw = self.yaw.eval(beta, p_hat, r_hat, da, dr);
 
-        let qs = inc.qbar_pa * self.ref_area_m2;
+        let qs = flow.qbar_pa * self.ref_area_m2;
         let (sa, ca) = alpha.sin_cos();
         let (thrust_n, torque_nm) = self.propulsion.thrust_and_torque(air.rho_kgpm3, speed, dt);
         Loads {
@@ -314,7 +314,7 @@ impl Aircraft {
 
 #[cfg(test)]
 mod tests {
-    use super::super::incidence;
+    use super::super::{Incidence, flow, incidence};
     use super::*;
     use crate::math::Vec3;
 
@@ -350,7 +350,7 @@ mod tests {
     fn eval(a: &Aircraft, vel: Vec3, rate: Vec3, c: Controls) -> (Loads, Incidence) {
         let ad = air(vel, rate);
         let inc = incidence(&ad);
-        (a.loads(&ad, &inc, &c), inc)
+        (a.loads(&ad, &flow(&ad), &c), inc)
     }
 
     #[test]

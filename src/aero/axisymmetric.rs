@@ -52,7 +52,7 @@
 //! C_m_q + C_m_alphadot. The linear-in-angle model is meant for the range of its data (seed
 //! 003: alpha_t up to 15 deg); nothing models stall or tumbling.
 
-use super::{AirData, ControlSchedule, Controls, Incidence, Loads, rate_factor};
+use super::{AirData, ControlSchedule, Controls, Flow, Loads, rate_factor};
 use crate::table::TableError;
 
 /// The coefficients of [`Axisymmetric`] at one Mach number, per rad.
@@ -250,20 +250,22 @@ impl Axisymmetric {
         }
     }
 
-    /// Forces and moments; `inc` is `incidence(air)`, `controls` the canard deflections.
+    /// Forces and moments; `flow` is `flow(air)`, `controls` the canard deflections. The total
+    /// angle of attack is that of [`super::incidence`].
     #[must_use]
-    pub fn loads(&self, air: &AirData, inc: &Incidence, controls: &Controls) -> Loads {
-        let speed = inc.airspeed_mps;
+    pub fn loads(&self, air: &AirData, flow: &Flow, controls: &Controls) -> Loads {
+        let speed = flow.airspeed_mps;
         if speed == 0.0 {
             return Loads::default();
         }
-        let c = self.coefficients.eval(inc.mach);
+        let c = self.coefficients.eval(flow.mach);
         let [u, v, w] = air.vel_air_body_mps;
         let [p, q, r] = air.rate_air_body_radps;
         let [d1, d2, d3, d4] = controls.0;
 
         let crossflow = (v * v + w * w).sqrt();
-        let ratio = if crossflow > 0.0 { inc.total_alpha_rad / crossflow } else { 0.0 };
+        let total_alpha_rad = crossflow.atan2(u);
+        let ratio = if crossflow > 0.0 { total_alpha_rad / crossflow } else { 0.0 };
         let (eta_y, eta_z) = (ratio * v, ratio * w);
         let k = rate_factor(self.ref_length_m, speed, self.min_airspeed_mps);
         let (pitch, yaw) = (d3 - d1, d4 - d2);
@@ -282,7 +284,7 @@ impl Axisymmetric {
         let c_pitch = cm_alpha * eta_z + damping * q * k + c.cm_delta * pitch;
         let c_yaw = -cm_alpha * eta_y + damping * r * k + c.cm_delta * yaw;
 
-        let qs = inc.qbar_pa * self.ref_area_m2;
+        let qs = flow.qbar_pa * self.ref_area_m2;
         let f = qs / speed;
         let qsd = qs * self.ref_length_m;
         Loads {
@@ -299,7 +301,7 @@ impl Axisymmetric {
 
 #[cfg(test)]
 mod tests {
-    use super::super::incidence;
+    use super::super::{flow, incidence};
     use super::*;
     use crate::math::{Vec3, cross, dot, norm};
     use crate::table::Table1;
@@ -333,7 +335,7 @@ mod tests {
 
     fn eval(m: &Axisymmetric, vel: Vec3, rate: Vec3, controls: [f64; 4]) -> Loads {
         let a = air(vel, rate);
-        m.loads(&a, &incidence(&a), &Controls(controls))
+        m.loads(&a, &flow(&a), &Controls(controls))
     }
 
     fn rot_x(v: Vec3, phi: f64) -> Vec3 {
@@ -470,7 +472,7 @@ mod tests {
         let vel = [-30.0, 40.0, 250.0];
         let a = air(vel, [0.4, -1.0, 2.0]);
         let inc = incidence(&a);
-        let l = m.loads(&a, &inc, &Controls::default());
+        let l = m.loads(&a, &flow(&a), &Controls::default());
         let speed = norm(vel);
         for (f, v) in l.force_body_n.iter().zip(vel) {
             let want = -inc.qbar_pa * s * 0.1 * v / speed;
@@ -478,7 +480,7 @@ mod tests {
         }
         assert_eq!(l.moment_body_nm, [0.0; 3]);
         let still = air([0.0; 3], [1.0, 1.0, 1.0]);
-        assert_eq!(m.loads(&still, &incidence(&still), &Controls::default()), Loads::default());
+        assert_eq!(m.loads(&still, &flow(&still), &Controls::default()), Loads::default());
     }
 
     #[test]

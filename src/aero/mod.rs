@@ -17,7 +17,9 @@
 //! Air data ([`incidence`]): airspeed V = |v_air|, angle of attack alpha = atan2(w, u), standard
 //! sideslip beta = asin(v / V), total angle of attack alpha_t = atan2(sqrt(v^2 + w^2), u) (the
 //! angle between body x and the air-relative velocity), Mach V / a, dynamic pressure
-//! qbar = rho V^2 / 2. At V = 0 every angle is 0.
+//! qbar = rho V^2 / 2. At V = 0 every angle is 0. The loads take only the scalars ([`Flow`]:
+//! V, Mach, qbar) and derive the angles their model needs (the axisymmetric model alpha_t
+//! alone), so an evaluation computes no angle it does not use.
 //!
 //! Coefficients are per rad. Rate derivatives are per unit of the non-dimensional rates
 //! p l / (2 V_r), with l the reference length of that axis and V_r = max(V, min_airspeed_mps)
@@ -53,7 +55,35 @@ pub struct AirData {
     pub speed_of_sound_mps: f64,
 }
 
-/// Derived incidence and air data (computed once per evaluation, also written to outputs).
+/// Airspeed, Mach number and dynamic pressure: the air data every model needs (cheap; the
+/// incidence angles are derived separately, and only where they are needed).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Flow {
+    /// |v_air|.
+    pub airspeed_mps: f64,
+    /// V / a.
+    pub mach: f64,
+    /// rho V^2 / 2.
+    pub qbar_pa: f64,
+}
+
+/// Airspeed, Mach number and dynamic pressure of `air`.
+#[inline]
+#[must_use]
+pub fn flow(air: &AirData) -> Flow {
+    let airspeed_mps = norm(air.vel_air_body_mps);
+    if airspeed_mps == 0.0 {
+        return Flow::default();
+    }
+    Flow {
+        airspeed_mps,
+        mach: airspeed_mps / air.speed_of_sound_mps,
+        qbar_pa: 0.5 * air.rho_kgpm3 * airspeed_mps * airspeed_mps,
+    }
+}
+
+/// Derived incidence and air data (for outputs; the loads take [`Flow`] and derive the angles
+/// they need themselves).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Incidence {
     /// |v_air|.
@@ -74,19 +104,52 @@ pub struct Incidence {
 /// airspeed.
 #[must_use]
 pub fn incidence(air: &AirData) -> Incidence {
-    let [u, v, w] = air.vel_air_body_mps;
-    let airspeed_mps = norm(air.vel_air_body_mps);
-    if airspeed_mps == 0.0 {
-        return Incidence::default();
-    }
+    let f = flow(air);
+    let [alpha_rad, beta_rad, total_alpha_rad] = angles(air.vel_air_body_mps);
     Incidence {
-        airspeed_mps,
-        alpha_rad: w.atan2(u),
-        beta_rad: (v / airspeed_mps).clamp(-1.0, 1.0).asin(),
-        total_alpha_rad: (v * v + w * w).sqrt().atan2(u),
-        mach: airspeed_mps / air.speed_of_sound_mps,
-        qbar_pa: 0.5 * air.rho_kgpm3 * airspeed_mps * airspeed_mps,
+        airspeed_mps: f.airspeed_mps,
+        alpha_rad,
+        beta_rad,
+        total_alpha_rad,
+        mach: f.mach,
+        qbar_pa: f.qbar_pa,
     }
+}
+
+/// Angle of attack, sideslip and total angle of attack (rad, as in [`Incidence`]) of the
+/// body-axis air-relative velocity `vel_air_body_mps`; all 0 at zero airspeed.
+#[must_use]
+pub fn angles(vel_air_body_mps: Vec3) -> [f64; 3] {
+    if norm(vel_air_body_mps) == 0.0 {
+        return [0.0; 3];
+    }
+    let (alpha, beta) = alpha_beta(vel_air_body_mps);
+    [alpha, beta, total_alpha(vel_air_body_mps)]
+}
+
+/// Angle of attack and sideslip (rad, as in [`Incidence`]) alone; 0 at zero airspeed.
+#[must_use]
+pub fn alpha_beta(vel_air_body_mps: Vec3) -> (f64, f64) {
+    let [u, v, w] = vel_air_body_mps;
+    let airspeed_mps = norm(vel_air_body_mps);
+    if airspeed_mps == 0.0 {
+        return (0.0, 0.0);
+    }
+    (w.atan2(u), (v / airspeed_mps).clamp(-1.0, 1.0).asin())
+}
+
+/// Total angle of attack atan2(sqrt(v^2 + w^2), u) of a body-axis air-relative velocity with
+/// non-zero magnitude (see [`angles`] for the zero airspeed).
+#[inline]
+fn total_alpha([u, v, w]: Vec3) -> f64 {
+    (v * v + w * w).sqrt().atan2(u)
+}
+
+/// Total angle of attack (rad, as in [`Incidence`]) alone: one `atan2` instead of the three
+/// angles of [`angles`], with the same value; 0 at zero airspeed.
+#[must_use]
+pub fn total_alpha_rad(vel_air_body_mps: Vec3) -> f64 {
+    if norm(vel_air_body_mps) == 0.0 { 0.0 } else { total_alpha(vel_air_body_mps) }
 }
 
 /// Forces and moments of the aerodynamics (and, for aircraft, the propulsion) in body axes.
@@ -183,14 +246,15 @@ pub enum Aero {
 }
 
 impl Aero {
-    /// Forces and moments. `inc` must be `incidence(air)`; `controls` from
+    /// Forces and moments. `flow` must be `flow(air)`; `controls` from
     /// `self.controls_at(t_s)` (or overridden by trim).
+    #[inline]
     #[must_use]
-    pub fn loads(&self, air: &AirData, inc: &Incidence, controls: &Controls) -> Loads {
+    pub fn loads(&self, air: &AirData, flow: &Flow, controls: &Controls) -> Loads {
         match self {
             Self::None => Loads::default(),
-            Self::Axisymmetric(m) => m.loads(air, inc, controls),
-            Self::Aircraft(m) => m.loads(air, inc, controls),
+            Self::Axisymmetric(m) => m.loads(air, flow, controls),
+            Self::Aircraft(m) => m.loads(air, flow, controls),
         }
     }
 
@@ -271,7 +335,7 @@ mod tests {
     #[test]
     fn none_has_no_loads_and_schedules_interpolate() {
         let a = air([10.0, 1.0, 2.0]);
-        let l = Aero::None.loads(&a, &incidence(&a), &Controls([0.1; 4]));
+        let l = Aero::None.loads(&a, &flow(&a), &Controls([0.1; 4]));
         assert_eq!(l, Loads::default());
         assert_eq!(Aero::None.ref_area_m2(), 0.0);
         let t = Table1::new(vec![0.0, 2.0], vec![0.0, 1.0]).unwrap();

@@ -85,7 +85,9 @@ impl Us1976 {
 
     /// Standard temperature (K) and pressure (Pa) at geopotential altitude `h` (m').
     fn standard_t_p(h: f64) -> (f64, f64) {
-        let b = LAYERS.iter().rposition(|l| h >= l.0).unwrap_or(0);
+        // The last layer whose base is at or below h (the first layer below its base and for
+        // NaN), searched from the ground up, where flights spend their time.
+        let b = LAYERS.iter().take_while(|l| h >= l.0).count().saturating_sub(1);
         let (hb, lapse, tb, pb) = LAYERS[b];
         let dh = h - hb;
         if lapse == 0.0 {
@@ -97,6 +99,7 @@ impl Us1976 {
     }
 
     /// Air properties at geometric altitude `alt_m` above mean sea level.
+    #[inline]
     #[must_use]
     pub fn at(&self, alt_m: f64) -> AirState {
         let (t_std, p) = Self::standard_t_p(Self::geopotential_m(alt_m));
@@ -126,6 +129,7 @@ fn molecular_weight_ratio(alt_m: f64) -> f64 {
 
 /// Air properties from temperature (K) and pressure (Pa) by the ideal gas law and Sutherland's
 /// viscosity law.
+#[inline]
 #[must_use]
 pub fn air(t: f64, p: f64) -> AirState {
     AirState {
@@ -182,6 +186,7 @@ pub enum Atmosphere {
 
 impl Atmosphere {
     /// Air properties at geometric altitude `alt_m` above mean sea level.
+    #[inline]
     #[must_use]
     pub fn at(&self, alt_m: f64) -> AirState {
         match self {

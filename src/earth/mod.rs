@@ -271,18 +271,27 @@ impl Earth {
     }
 
     /// Where the inertial position `r_i` (m) is at time `t_s`.
+    #[inline]
     #[must_use]
     pub fn locate(&self, t_s: f64, r_i: Vec3) -> Local {
+        // The flat Earth's few operations inline (and where the caller needs no latitude or
+        // longitude, they cost nothing); the round Earths' are out of line.
+        match self.model {
+            EarthModel::Flat { .. } => Local {
+                lat_rad: self.lat0_rad + r_i[0] / self.r_meridian_m,
+                lon_rad: wrap_pi(self.lon0_rad + r_i[1] / self.r_normal_cos_m),
+                alt_m: self.alt0_m - r_i[2],
+                c_ned_i: IDENTITY,
+                pos_ned0_m: r_i,
+            },
+            _ => self.locate_round(t_s, r_i),
+        }
+    }
+
+    /// [`Earth::locate`] on the sphere or the ellipsoid.
+    fn locate_round(&self, t_s: f64, r_i: Vec3) -> Local {
         let (lat_rad, lon_rad, alt_m, r_ecef) = match self.model {
-            EarthModel::Flat { .. } => {
-                return Local {
-                    lat_rad: self.lat0_rad + r_i[0] / self.r_meridian_m,
-                    lon_rad: wrap_pi(self.lon0_rad + r_i[1] / self.r_normal_cos_m),
-                    alt_m: self.alt0_m - r_i[2],
-                    c_ned_i: IDENTITY,
-                    pos_ned0_m: r_i,
-                };
-            }
+            EarthModel::Flat { .. } => unreachable!("locate_round on the flat Earth"),
             EarthModel::Sphere { radius_m, omega_radps, .. } => {
                 let r_ecef = mul_vec(&rot_z(omega_radps * t_s), r_i);
                 let lat = r_ecef[2].atan2(r_ecef[0].hypot(r_ecef[1]));
@@ -305,6 +314,7 @@ impl Earth {
 
     /// Velocity relative to the Earth in local NED axes, `c_ned_i (v_i - omega_i x r_i)`, m/s,
     /// of the state (`r_i`, `v_i`) whose [`Local`] is `local`.
+    #[inline]
     #[must_use]
     pub fn vel_ned_mps(&self, local: &Local, r_i: Vec3, v_i: Vec3) -> Vec3 {
         mul_vec(&local.c_ned_i, sub(v_i, cross(self.omega_i(), r_i)))

@@ -308,7 +308,7 @@ impl System {
         } else {
             0.0
         };
-        let [alpha, beta, _] = obs.incidence_rad.unwrap_or([0.0; 3]);
+        let [alpha, beta, _] = obs.incidence_rad().unwrap_or([0.0; 3]);
         let v_ned = [d[0], d[1], d[2]];
         let gamma = (-v_ned[2]).atan2(v_ned[0].hypot(v_ned[1]));
         let chi = v_ned[1].atan2(v_ned[0]);

@@ -370,7 +370,7 @@ fn canard_controls(c: &ControlsSpec, path: &str) -> Result<ControlSchedule, Inva
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::aero::{AirData, Controls, incidence};
+    use crate::aero::{AirData, Controls, flow};
 
     fn parse(src: &str) -> AeroSpec {
         serde_saphyr::from_str(src).unwrap()
@@ -429,7 +429,7 @@ cn_r_per_rad: -1.0
             rho_kgpm3: 1.2,
             speed_of_sound_mps: 340.0,
         };
-        let l = aero.loads(&air, &incidence(&air), &aero.controls_at(1.0));
+        let l = aero.loads(&air, &flow(&air), &aero.controls_at(1.0));
         assert!(l.moment_body_nm[1] > 0.0, "the scheduled pitch command noses up");
     }
 

@@ -65,8 +65,24 @@ pub struct Obs {
     pub accel_mps2: f64,
     /// Thrust, N.
     pub thrust_n: f64,
-    /// Angle of attack, sideslip and total angle of attack, rad (6-DOF).
-    pub incidence_rad: Option<[f64; 3]>,
+    /// Velocity relative to the air in body axes, m/s (6-DOF): the incidence angles derive
+    /// from it ([`Obs::incidence_rad`]) where they are output, not in every evaluation.
+    pub vel_air_body_mps: Option<Vec3>,
+}
+
+impl Obs {
+    /// Angle of attack, sideslip and total angle of attack, rad (6-DOF), as
+    /// [`crate::aero::incidence`] gives them.
+    #[must_use]
+    pub fn incidence_rad(&self) -> Option<[f64; 3]> {
+        self.vel_air_body_mps.map(crate::aero::angles)
+    }
+
+    /// Total angle of attack, rad (6-DOF), the last value of [`Obs::incidence_rad`].
+    #[must_use]
+    pub fn total_alpha_rad(&self) -> Option<f64> {
+        self.vel_air_body_mps.map(crate::aero::total_alpha_rad)
+    }
 }
 
 /// A dynamics model with `N` states.
@@ -82,6 +98,10 @@ pub trait Dynamics<const N: usize> {
     fn attitude(&self, _local: &Local, _y: &[f64; N]) -> Option<([f64; 3], Vec3)> {
         None
     }
+    /// The body rates of [`Dynamics::attitude`] alone (no Euler angles to compute).
+    fn body_rates(&self, _y: &[f64; N]) -> Option<Vec3> {
+        None
+    }
 }
 
 /// Position and Earth-relative velocity of a state.
@@ -94,6 +114,7 @@ pub struct Kin {
 }
 
 /// Kinematics of state `y` at time `t`.
+#[inline]
 #[must_use]
 pub fn kin<const N: usize>(earth: &Earth, t: f64, y: &[f64; N]) -> Kin {
     let r = [y[0], y[1], y[2]];
@@ -228,7 +249,10 @@ impl<M: Dynamics<N>, const N: usize> Flight<'_, M, N> {
             vel_ned_mps: k.vel_ned_mps,
             attitude_deg: att.map(|(e, _)| [e[2].to_degrees(), e[1].to_degrees(), e[0].to_degrees()]),
             rates_dps: att.map(|(_, w)| w.map(f64::to_degrees)),
-            alpha_beta_deg: obs.incidence_rad.map(|i| [i[0].to_degrees(), i[1].to_degrees()]),
+            alpha_beta_deg: obs.vel_air_body_mps.map(|v| {
+                let (alpha, beta) = crate::aero::alpha_beta(v);
+                [alpha.to_degrees(), beta.to_degrees()]
+            }),
             mach: obs.mach,
             qbar_pa: obs.qbar_pa,
             airspeed_mps: obs.airspeed_mps,
@@ -252,10 +276,10 @@ impl<M: Dynamics<N>, const N: usize> Flight<'_, M, N> {
             m.alt_t_s = t;
             m.alt_downrange_m = downrange(self.inp, k);
         }
-        if let Some(inc) = obs.incidence_rad.filter(|_| !self.phase.on_rail) {
-            m.alpha_total_rad = m.alpha_total_rad.max(inc[2]);
+        if let Some(alpha_t) = obs.total_alpha_rad().filter(|_| !self.phase.on_rail) {
+            m.alpha_total_rad = m.alpha_total_rad.max(alpha_t);
         }
-        if let Some((_, w)) = self.model.attitude(&k.local, y) {
+        if let Some(w) = self.model.body_rates(y) {
             for (m, w) in m.abs_rates_radps.iter_mut().zip(w) {
                 *m = m.max(w.abs());
             }
@@ -569,13 +593,13 @@ fn finish<M: Dynamics<N>, const N: usize>(
         impact_attitude_deg: attitude
             .filter(|_| ground)
             .map(|(a, _)| [a[2].to_degrees(), a[1].to_degrees(), a[0].to_degrees()]),
-        impact_alpha_total_deg: obs.incidence_rad.filter(|_| ground).map(|i| i[2].to_degrees()),
+        impact_alpha_total_deg: obs.total_alpha_rad().filter(|_| ground).map(f64::to_degrees),
         max_speed_mps: max.speed_mps,
         max_mach: max.mach,
         max_qbar_pa: max.qbar_pa,
         max_qbar_t_s: max.qbar_t_s,
         max_accel_mps2: max.accel_mps2,
-        max_alpha_total_deg: obs.incidence_rad.map(|_| max.alpha_total_rad.to_degrees()),
+        max_alpha_total_deg: obs.vel_air_body_mps.map(|_| max.alpha_total_rad.to_degrees()),
         max_abs_rates_dps: attitude.map(|_| max.abs_rates_radps.map(f64::to_degrees)),
         steps: f.steps,
     };

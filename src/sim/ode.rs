@@ -118,9 +118,11 @@ pub struct Span<const N: usize> {
     pub f0: [f64; N],
     /// Derivative at `t1`.
     pub f1: [f64; N],
-    /// Coefficients r1..r5 of the `contd5` form (see the module documentation); r5 = 0 for a
-    /// cubic Hermite interpolant.
-    cont: [[f64; N]; 5],
+    /// Coefficient r5 of the `contd5` form (see the module documentation); None for a cubic
+    /// Hermite interpolant (r5 = 0). r1..r4 follow from the end values and derivatives and
+    /// are formed where the interpolant is evaluated (a span is copied every step; few are
+    /// ever interpolated).
+    r5: Option<[f64; N]>,
 }
 
 impl<const N: usize> Span<N> {
@@ -128,7 +130,7 @@ impl<const N: usize> Span<N> {
     /// dense output of RK4, also usable for steps taken elsewhere).
     #[must_use]
     pub fn hermite(t0: f64, t1: f64, y0: [f64; N], y1: [f64; N], f0: [f64; N], f1: [f64; N]) -> Self {
-        Self::with_r5(t0, t1, y0, y1, f0, f1, [0.0; N])
+        Self { t0, t1, y0, y1, f0, f1, r5: None }
     }
 
     fn with_r5(
@@ -140,11 +142,7 @@ impl<const N: usize> Span<N> {
         f1: [f64; N],
         r5: [f64; N],
     ) -> Self {
-        let h = t1 - t0;
-        let r2: [f64; N] = std::array::from_fn(|i| y1[i] - y0[i]);
-        let r3: [f64; N] = std::array::from_fn(|i| h * f0[i] - r2[i]);
-        let r4: [f64; N] = std::array::from_fn(|i| r2[i] - h * f1[i] - r3[i]);
-        Self { t0, t1, y0, y1, f0, f1, cont: [y0, r2, r3, r4, r5] }
+        Self { t0, t1, y0, y1, f0, f1, r5: Some(r5) }
     }
 
     /// Interpolated state at time `t`, clamped to [t0, t1] (the end states exactly at and
@@ -157,10 +155,18 @@ impl<const N: usize> Span<N> {
         if t >= self.t1 {
             return self.y1;
         }
-        let s = (t - self.t0) / (self.t1 - self.t0);
+        let h = self.t1 - self.t0;
+        let s = (t - self.t0) / h;
         let s1 = 1.0 - s;
-        let [r1, r2, r3, r4, r5] = &self.cont;
-        std::array::from_fn(|i| r1[i] + s * (r2[i] + s1 * (r3[i] + s * (r4[i] + s1 * r5[i]))))
+        let (y0, y1, f0, f1) = (&self.y0, &self.y1, &self.f0, &self.f1);
+        std::array::from_fn(|i| {
+            let r2 = y1[i] - y0[i];
+            let r3 = h * f0[i] - r2;
+            let r4 = r2 - h * f1[i] - r3;
+            // r5 = 0 is multiplied out as well, so both forms round alike.
+            let r5 = self.r5.map_or(0.0, |r5| r5[i]);
+            y0[i] + s * (r2 + s1 * (r3 + s * (r4 + s1 * r5)))
+        })
     }
 
     /// Time in [t0, t1] where g(t, y(t)) crosses zero, given g at t0 and t1 of opposite sign
@@ -270,8 +276,10 @@ const FAC_SHRINK_INV: f64 = 5.0;
 /// Consecutive rejections within one call before giving up.
 const MAX_REJECTIONS: u32 = 100;
 
+/// Whether every component is finite (without an early exit, so the test is branch-free).
+#[inline]
 fn all_finite<const N: usize>(v: &[f64; N]) -> bool {
-    v.iter().all(|x| x.is_finite())
+    v.iter().fold(true, |ok, x| ok & x.is_finite())
 }
 
 /// Smallest step the error control may ask for at time `t_s`, s.

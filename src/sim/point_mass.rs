@@ -83,7 +83,7 @@ impl Dynamics<N> for PointMass {
             mass_kg,
             accel_mps2: norm(sub(a, g)),
             thrust_n,
-            incidence_rad: None,
+            vel_air_body_mps: None,
         };
         ([y[3], y[4], y[5], a[0], a[1], a[2], airspeed], obs)
     }

@@ -41,7 +41,7 @@
 
 use super::flight::{Dynamics, Obs, Phase, air_motion, kin, rail_constrained, rail_dir_i, rotate_to_ned};
 use super::{MassProperties, RunInputs, SimFailure};
-use crate::aero::{AirData, incidence};
+use crate::aero::{AirData, flow};
 use crate::earth::Local;
 use crate::math::{
     Mat3, Vec3, add, cross, inverse, mul, mul_t_vec, mul_vec, norm, quat, scale, sub, transpose,
@@ -59,6 +59,8 @@ pub struct RigidBody {
     /// Inverses of the full and empty inertia tensors (None if singular).
     inv_full: Option<Mat3>,
     inv_empty: Option<Mat3>,
+    /// The run's Earth is flat (inertial axes = NED axes).
+    flat_earth: bool,
     /// A fixed turbulence sample (u, v, w m/s; p, q, r rad/s in the turbulence axes) applied
     /// exactly as a realisation's sample is: the gust inputs of the linear models.
     pub(crate) gust_override: Option<[f64; 6]>,
@@ -71,7 +73,14 @@ impl RigidBody {
             message: "the rigid-body model needs vehicle.mass_properties".into(),
         })?;
         let (inv_full, inv_empty) = (inverse(&props.inertia_full_kgm2), inverse(&props.inertia_empty_kgm2));
-        Ok(RigidBody { turbulence, props, inv_full, inv_empty, gust_override: None })
+        Ok(RigidBody {
+            turbulence,
+            props,
+            inv_full,
+            inv_empty,
+            flat_earth: inp.earth.is_flat(),
+            gust_override: None,
+        })
     }
 }
 
@@ -84,9 +93,9 @@ fn lerp_m(a: &Mat3, b: &Mat3, f: f64) -> Mat3 {
 }
 
 /// Attitude of c_b_i relative to the local NED axes of `local`: c_b_ned = c_b_i c_i_ned.
-fn c_b_ned(c_b_i: &Mat3, local: &Local) -> Mat3 {
-    // The flat Earth's inertial frame is NED itself.
-    if local.c_ned_i == crate::math::IDENTITY {
+/// `flat`: the Earth is flat, whose inertial frame is NED itself.
+fn c_b_ned(c_b_i: &Mat3, flat: bool, local: &Local) -> Mat3 {
+    if flat {
         return *c_b_i;
     }
     mul(c_b_i, &transpose(&local.c_ned_i))
@@ -131,7 +140,7 @@ impl Dynamics<N> for RigidBody {
                 Some(add(gust_rates_ned.unwrap_or([0.0; 3]), rotate_to_ned([g[3], g[4], g[5]], axes)));
         }
         let c_b_i = quat::dcm(&q);
-        let c_bn = c_b_ned(&c_b_i, &k.local);
+        let c_bn = c_b_ned(&c_b_i, self.flat_earth, &k.local);
         let v_air_b = mul_vec(&c_bn, sub(k.vel_ned_mps, wind_ned));
         let omega_e = inp.earth.omega_i();
         let mut rate_air_b = if omega_e == [0.0; 3] { w } else { sub(w, mul_vec(&c_b_i, omega_e)) };
@@ -144,10 +153,10 @@ impl Dynamics<N> for RigidBody {
             rho_kgpm3: air.density_kgpm3,
             speed_of_sound_mps: air.speed_of_sound_mps,
         };
-        let inc = incidence(&air_data);
+        let flow = flow(&air_data);
         let veh = &inp.vehicle;
         let controls = phase.controls.map_or_else(|| veh.aero.controls_at(t), |c| c.at(t));
-        let loads = veh.aero.loads(&air_data, &inc, &controls);
+        let loads = veh.aero.loads(&air_data, &flow, &controls);
 
         // Mass properties at the burned fraction.
         let (frac, frac_rate, thrust_n) = match (&veh.motor, phase.burning) {
@@ -189,13 +198,13 @@ impl Dynamics<N> for RigidBody {
         };
         let q_dot = quat::derivative(&q, w);
         let obs = Obs {
-            mach: inc.mach,
-            qbar_pa: inc.qbar_pa,
-            airspeed_mps: inc.airspeed_mps,
+            mach: flow.mach,
+            qbar_pa: flow.qbar_pa,
+            airspeed_mps: flow.airspeed_mps,
             mass_kg,
             accel_mps2: norm(sub(a, g)),
             thrust_n: thrust_n + loads.thrust_n,
-            incidence_rad: Some([inc.alpha_rad, inc.beta_rad, inc.total_alpha_rad]),
+            vel_air_body_mps: Some(v_air_b),
         };
         let d = [
             v[0],
@@ -211,7 +220,7 @@ impl Dynamics<N> for RigidBody {
             w_dot[0],
             w_dot[1],
             w_dot[2],
-            inc.airspeed_mps,
+            flow.airspeed_mps,
         ];
         (d, obs)
     }
@@ -223,8 +232,12 @@ impl Dynamics<N> for RigidBody {
 
     fn attitude(&self, local: &Local, y: &[f64; N]) -> Option<([f64; 3], Vec3)> {
         let c_b_i = quat::dcm(&[y[6], y[7], y[8], y[9]]);
-        let (yaw, pitch, roll) = quat::euler321_of_dcm(&c_b_ned(&c_b_i, local));
+        let (yaw, pitch, roll) = quat::euler321_of_dcm(&c_b_ned(&c_b_i, self.flat_earth, local));
         Some(([yaw, pitch, roll], [y[10], y[11], y[12]]))
+    }
+
+    fn body_rates(&self, y: &[f64; N]) -> Option<Vec3> {
+        Some([y[10], y[11], y[12]])
     }
 }
 

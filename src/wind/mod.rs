@@ -176,8 +176,10 @@ impl MeanWind {
                 if agl_m <= 0.0 {
                     return [0.0; 3];
                 }
-                let h = agl_m.min(*cap_height_m);
-                along(dir_to_ned, speed_mps * (h / ref_height_m).powf(*exponent))
+                let ratio = agl_m.min(*cap_height_m) / ref_height_m;
+                // 1^n = 1 exactly: no pow above a gradient height that is the reference height.
+                let factor = if ratio == 1.0 { 1.0 } else { ratio.powf(*exponent) };
+                along(dir_to_ned, speed_mps * factor)
             }
             MeanWind::LogLaw { dir_to_ned, speed_mps, ref_height_m, roughness_m } => {
                 if agl_m <= *roughness_m {

@@ -151,6 +151,7 @@
 //! - C. F. Van Loan, "Computing integrals involving the matrix exponential", IEEE Trans.
 //!   Automatic Control 23(3), 1978 (the covariance Q).
 
+use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 use rand_distr::{Distribution, StandardNormal};
@@ -574,6 +575,7 @@ const TAYLOR_TERMS: usize = 20;
 /// |Φ| below which a filter counts as having forgotten its state (stationary).
 const STATIONARY_PHI: f64 = 1e-18;
 
+#[inline(always)]
 fn identity(n: usize) -> Matrix {
     let mut m = ZERO;
     for (i, row) in m.iter_mut().enumerate().take(n) {
@@ -583,6 +585,7 @@ fn identity(n: usize) -> Matrix {
 }
 
 /// a · b.
+#[inline(always)]
 fn mul(n: usize, a: &Matrix, b: &Matrix) -> Matrix {
     let mut c = ZERO;
     for i in 0..n {
@@ -597,6 +600,7 @@ fn mul(n: usize, a: &Matrix, b: &Matrix) -> Matrix {
 }
 
 /// a · b · aᵀ.
+#[inline(always)]
 fn sandwich(n: usize, a: &Matrix, b: &Matrix) -> Matrix {
     let ab = mul(n, a, b);
     let mut c = ZERO;
@@ -609,6 +613,7 @@ fn sandwich(n: usize, a: &Matrix, b: &Matrix) -> Matrix {
 }
 
 /// Infinity norm (largest absolute row sum).
+#[inline(always)]
 fn norm_inf(n: usize, a: &Matrix) -> f64 {
     a.iter().take(n).map(|row| row.iter().take(n).map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max)
 }
@@ -649,6 +654,20 @@ fn lower_inverse(n: usize, l: &Matrix) -> Matrix {
 /// with ‖A‖ h ≤ 1/2 (the terms of Q follow S ← h/(j+1) (A S + S Aᵀ)), then k doublings
 /// Φ(2h) = Φ(h)², Q(2h) = Q(h) + Φ(h) Q(h) Φ(h)ᵀ, which add positive semi-definite terms only.
 fn lti_discretise(n: usize, a: &Matrix, b: &Vector, r: f64) -> (Matrix, Matrix) {
+    // The same computation with n a constant in each arm: the kernels below are inlined into
+    // it and their loops unroll (the rate filters discretise often as the airspeed drifts).
+    match n {
+        1 => lti_discretise_n(1, a, b, r),
+        2 => lti_discretise_n(2, a, b, r),
+        3 => lti_discretise_n(3, a, b, r),
+        4 => lti_discretise_n(4, a, b, r),
+        _ => lti_discretise_n(n, a, b, r),
+    }
+}
+
+/// [`lti_discretise`], inlined into its dispatch on `n`.
+#[inline(always)]
+fn lti_discretise_n(n: usize, a: &Matrix, b: &Vector, r: f64) -> (Matrix, Matrix) {
     let norm = norm_inf(n, a);
     let mut h = r;
     let mut k = 0;
@@ -670,6 +689,7 @@ fn lti_discretise(n: usize, a: &Matrix, b: &Vector, r: f64) -> (Matrix, Matrix) 
 }
 
 /// Taylor series of (Φ, Q) over a step h with ‖A‖ h ≤ 1/2.
+#[inline(always)]
 fn taylor(n: usize, a: &Matrix, b: &Vector, h: f64) -> (Matrix, Matrix) {
     let mut phi = identity(n);
     let mut term = identity(n);
@@ -707,6 +727,7 @@ fn taylor(n: usize, a: &Matrix, b: &Vector, h: f64) -> (Matrix, Matrix) {
     (phi, q)
 }
 
+#[inline(always)]
 fn norm_max(n: usize, m: &Matrix) -> f64 {
     m.iter().take(n).flat_map(|row| row.iter().take(n)).fold(0.0, |a, v| a.max(v.abs()))
 }
@@ -902,10 +923,49 @@ fn normal(rng: &mut StreamRng) -> f64 {
     StandardNormal.sample(rng)
 }
 
-/// Cached rows of the augmented (filter + rate) discretisation.
+/// Discretisations computed in this run, by key (the bits of the quantised step, see
+/// [`quantise`]): the one in use and, up to [`MEMO_CAPACITY`], those met before, since the
+/// airspeed passes through the same quantised values again (on the way down from apogee the
+/// speeds of the way up). Each value is a pure function of its key, so reusing one changes
+/// nothing, and a run's memo is its own.
+#[derive(Debug, Clone)]
+struct Memo<K, V> {
+    current: Option<(K, V)>,
+    earlier: BTreeMap<K, V>,
+}
+
+/// Most earlier discretisations a [`Memo`] keeps: a bound on the memory of a run, above what
+/// a flight meets (1024 quantised values per octave of airspeed or scale length).
+const MEMO_CAPACITY: usize = 4096;
+
+impl<K: Ord + Copy, V> Memo<K, V> {
+    fn new() -> Self {
+        Memo { current: None, earlier: BTreeMap::new() }
+    }
+
+    /// The value for `key`, computed by `compute` unless met before.
+    fn get(&mut self, key: K, compute: impl FnOnce() -> V) -> &V {
+        if self.current.as_ref().is_none_or(|(k, _)| *k != key) {
+            let value = self.earlier.remove(&key).unwrap_or_else(compute);
+            if let Some((k, old)) = self.current.replace((key, value))
+                && self.earlier.len() < MEMO_CAPACITY
+            {
+                self.earlier.insert(k, old);
+            }
+        }
+        &self.current.as_ref().expect("memo just filled").1
+    }
+
+    /// The value in use, if any.
+    #[cfg(test)]
+    fn current(&self) -> Option<&V> {
+        self.current.as_ref().map(|(_, v)| v)
+    }
+}
+
+/// Rows of the augmented (filter + rate) discretisation.
 #[derive(Debug, Clone)]
 struct RateStep {
-    key: (u64, u64),
     /// Last row of Φ of the augmented system (filter states, then the rate state).
     phi_row: Vector,
     /// Weights of the filter's normals in the rate update.
@@ -922,7 +982,8 @@ struct Rate {
     length_m: f64,
     q: f64,
     started: bool,
-    cache: Option<RateStep>,
+    /// Discretisations by (r, ρ) bits.
+    cache: Memo<(u64, u64), RateStep>,
 }
 
 /// The filter `shape` augmented by the rate state, for ρ.
@@ -944,7 +1005,7 @@ fn augmented(shape: &Shape, rho: f64) -> (usize, Matrix, Vector) {
 
 impl Rate {
     fn new(length_m: f64) -> Self {
-        Rate { length_m, q: 0.0, started: false, cache: None }
+        Rate { length_m, q: 0.0, started: false, cache: Memo::new() }
     }
 
     /// ρ for the channel's scale length `l` (8785C symbols), m.
@@ -975,7 +1036,7 @@ impl Rate {
         let n = shape.n;
         let r = r.min(shape.r_cap.max(60.0 * rho));
         let key = (r.to_bits(), rho.to_bits());
-        if self.cache.as_ref().is_none_or(|c| c.key != key) {
+        let c = self.cache.get(key, || {
             let (m, a, b) = augmented(shape, rho);
             let (phi, q) = lti_discretise(m, &a, &b, r);
             let mut phi_row = [0.0; NMAX];
@@ -988,9 +1049,8 @@ impl Rate {
             }
             let explained: f64 = l_row.iter().map(|x| x * x).sum();
             let l_own = (q[n][n] - explained).max(0.0).sqrt();
-            self.cache = Some(RateStep { key, phi_row, l_row, l_own });
-        }
-        let c = self.cache.as_ref().expect("rate cache just filled");
+            RateStep { phi_row, l_row, l_own }
+        });
         let mut q = c.phi_row[n] * self.q + c.l_own * eta[n];
         for i in 0..n {
             q += c.phi_row[i] * z[i] + c.l_row[i] * eta[i];
@@ -1008,10 +1068,9 @@ fn quantise(x: f64) -> f64 {
     if x > 0.0 && x.is_finite() { ((x.log2() * 1024.0).round() / 1024.0).exp2() } else { x }
 }
 
-/// Cached discretisation of a channel.
+/// Discretisation of a channel.
 #[derive(Debug, Clone)]
 struct ChannelStep {
-    r_bits: u64,
     phi: Matrix,
     l: Matrix,
 }
@@ -1025,7 +1084,8 @@ struct Channel {
     extra: bool,
     /// The extra normal of the initial draw.
     extra0: f64,
-    cache: Option<ChannelStep>,
+    /// Discretisations by r bits.
+    cache: Memo<u64, ChannelStep>,
     rate: Option<Rate>,
 }
 
@@ -1037,7 +1097,7 @@ impl Channel {
             *x = normal(rng);
         }
         let extra0 = if extra { normal(rng) } else { 0.0 };
-        Channel { shape, z, extra, extra0, cache: None, rate }
+        Channel { shape, z, extra, extra0, cache: Memo::new(), rate }
     }
 
     /// Normalised output c·z (unit variance for the Dryden shapes).
@@ -1066,17 +1126,16 @@ impl Channel {
         }
         let own = if self.extra { normal(rng) } else { 0.0 };
         let r = quantise(r);
-        let rho = quantise(rho);
         let r_bits = r.min(self.shape.r_cap).to_bits();
-        if self.cache.as_ref().is_none_or(|c| c.r_bits != r_bits) {
-            let (phi, l) = self.shape.discretise(r);
-            self.cache = Some(ChannelStep { r_bits, phi, l });
-        }
-        let step = self.cache.as_ref().expect("channel cache just filled");
+        let shape = &self.shape;
+        let step = self.cache.get(r_bits, || {
+            let (phi, l) = shape.discretise(r);
+            ChannelStep { phi, l }
+        });
         let z = self.z;
         if let Some(rate) = self.rate.as_mut() {
             eta[n] = own;
-            rate.advance(&self.shape, &z, &eta, r, rho, &step.l);
+            rate.advance(&self.shape, &z, &eta, r, quantise(rho), &step.l);
         }
         for i in 0..n {
             self.z[i] = (0..n).map(|k| step.phi[i][k] * z[k] + step.l[i][k] * eta[k]).sum();
@@ -1763,7 +1822,7 @@ mod tests {
                     let mut rate = Rate::new(f64::NAN); // the length only sets ρ, given here
                     let (phi_z, l_z) = shape.discretise(r);
                     rate.advance(shape, &[0.0; NMAX], &[0.0; NMAX], r, rho, &l_z);
-                    let c = rate.cache.as_ref().unwrap();
+                    let c = rate.cache.current().unwrap();
                     let (mut f, mut g) = (ZERO, ZERO);
                     for i in 0..n {
                         f[i][..n].copy_from_slice(&phi_z[i][..n]);
