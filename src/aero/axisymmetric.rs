@@ -194,6 +194,7 @@ impl MachTable {
 
     /// Coefficients at Mach `m`: one interval search, then linear interpolation of every
     /// coefficient (the same arithmetic as [`crate::table::Table1::eval`], so the same values).
+    #[inline]
     #[must_use]
     pub fn eval(&self, m: f64) -> AxiCoefficients {
         let n = self.mach.len();
@@ -252,6 +253,7 @@ impl Axisymmetric {
 
     /// Forces and moments; `flow` is `flow(air)`, `controls` the canard deflections. The total
     /// angle of attack is that of [`super::incidence`].
+    #[inline]
     #[must_use]
     pub fn loads(&self, air: &AirData, flow: &Flow, controls: &Controls) -> Loads {
         let speed = flow.airspeed_mps;

@@ -113,8 +113,9 @@ pub struct Kin {
     pub vel_ned_mps: Vec3,
 }
 
-/// Kinematics of state `y` at time `t`.
-#[inline]
+/// Kinematics of state `y` at time `t`. (Always inlined, as [`air_motion`]: their results
+/// then stay in registers, and what a caller does not use is not computed.)
+#[inline(always)]
 #[must_use]
 pub fn kin<const N: usize>(earth: &Earth, t: f64, y: &[f64; N]) -> Kin {
     let r = [y[0], y[1], y[2]];
@@ -126,6 +127,7 @@ pub fn kin<const N: usize>(earth: &Earth, t: f64, y: &[f64; N]) -> Kin {
 
 /// The air's motion at a state: wind velocity (NED, m/s) and, when the turbulence has angular
 /// components, the gust angular rates in the turbulence axes rotated to NED (rad/s).
+#[inline(always)]
 pub fn air_motion(
     inp: &RunInputs,
     turbulence: Option<&mut Realisation>,

@@ -189,12 +189,16 @@ impl Dynamics<N> for RigidBody {
                 let i_dot: Mat3 = std::array::from_fn(|i| scale(d[i], frac_rate));
                 rhs = sub(rhs, mul_vec(&i_dot, w));
             }
+            let interpolated;
             let inv = match frac {
-                0.0 => self.inv_full,
-                1.0 => self.inv_empty,
-                _ => inverse(&inertia),
+                0.0 => self.inv_full.as_ref(),
+                1.0 => self.inv_empty.as_ref(),
+                _ => {
+                    interpolated = inverse(&inertia);
+                    interpolated.as_ref()
+                }
             };
-            inv.map_or([f64::NAN; 3], |inv| mul_vec(&inv, rhs))
+            inv.map_or([f64::NAN; 3], |inv| mul_vec(inv, rhs))
         };
         let q_dot = quat::derivative(&q, w);
         let obs = Obs {

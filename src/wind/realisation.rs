@@ -82,6 +82,7 @@ impl Realisation {
 
     /// The sample at time `t_s` (model axes), advancing the filters as needed with the
     /// airspeed relative to the mean wind `airspeed_mps` and the height above ground `agl_m`.
+    #[inline]
     pub fn at(&mut self, t_s: f64, airspeed_mps: f64, agl_m: f64) -> TurbulenceSample {
         let mut x = (t_s / self.config.grid_dt_s).max(0.0);
         // A time on the grid (up to rounding) takes the grid sample itself.
