@@ -928,10 +928,14 @@ fn normal(rng: &mut StreamRng) -> f64 {
 /// airspeed passes through the same quantised values again (on the way down from apogee the
 /// speeds of the way up). Each value is a pure function of its key, so reusing one changes
 /// nothing, and a run's memo is its own.
+///
+/// A memo that keeps no earlier values holds just the one in use (for the closed-form
+/// discretisations, cheaper to recompute than to look up).
 #[derive(Debug, Clone)]
 struct Memo<K, V> {
     current: Option<(K, V)>,
     earlier: BTreeMap<K, V>,
+    keep_earlier: bool,
 }
 
 /// Most earlier discretisations a [`Memo`] keeps: a bound on the memory of a run, above what
@@ -939,15 +943,17 @@ struct Memo<K, V> {
 const MEMO_CAPACITY: usize = 4096;
 
 impl<K: Ord + Copy, V> Memo<K, V> {
-    fn new() -> Self {
-        Memo { current: None, earlier: BTreeMap::new() }
+    fn new(keep_earlier: bool) -> Self {
+        Memo { current: None, earlier: BTreeMap::new(), keep_earlier }
     }
 
     /// The value for `key`, computed by `compute` unless met before.
     fn get(&mut self, key: K, compute: impl FnOnce() -> V) -> &V {
         if self.current.as_ref().is_none_or(|(k, _)| *k != key) {
-            let value = self.earlier.remove(&key).unwrap_or_else(compute);
+            let earlier = if self.keep_earlier { self.earlier.remove(&key) } else { None };
+            let value = earlier.unwrap_or_else(compute);
             if let Some((k, old)) = self.current.replace((key, value))
+                && self.keep_earlier
                 && self.earlier.len() < MEMO_CAPACITY
             {
                 self.earlier.insert(k, old);
@@ -1005,7 +1011,7 @@ fn augmented(shape: &Shape, rho: f64) -> (usize, Matrix, Vector) {
 
 impl Rate {
     fn new(length_m: f64) -> Self {
-        Rate { length_m, q: 0.0, started: false, cache: Memo::new() }
+        Rate { length_m, q: 0.0, started: false, cache: Memo::new(true) }
     }
 
     /// ρ for the channel's scale length `l` (8785C symbols), m.
@@ -1097,7 +1103,8 @@ impl Channel {
             *x = normal(rng);
         }
         let extra0 = if extra { normal(rng) } else { 0.0 };
-        Channel { shape, z, extra, extra0, cache: Memo::new(), rate }
+        let keep_earlier = shape.kind == Kind::General;
+        Channel { shape, z, extra, extra0, cache: Memo::new(keep_earlier), rate }
     }
 
     /// Normalised output c·z (unit variance for the Dryden shapes).
