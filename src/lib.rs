@@ -8,7 +8,7 @@
 //!
 //! Linear models (trim points and points of a nominal trajectory: A, B, C, D, modes; linear
 //! covariance analysis in Dryden turbulence; Ziegler-Nichols tuning) come from [`linear`]; the
-//! 6-DOF aircraft's flight computer (state feedback, PID loops, actuators) is
+//! 6-DOF flight computer (state feedback, PID loops, actuators; aircraft and canard bodies) is
 //! [`sim::control`].
 //!
 //! Layering: `spec`, `plan`, `sim`, `linear`, `atmosphere`, `wind`, `rng` and `table` are pure (no files,

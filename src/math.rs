@@ -6,7 +6,7 @@
 //! - a direction cosine matrix `c_b_a` maps components in frame A to components in frame B:
 //!   `v_b = c_b_a * v_a`; `c_a_b = c_b_a^T`;
 //! - a quaternion `[q0, q1, q2, q3]` (scalar first) represents the same rotation from A to B;
-//!   its DCM is [`Quat::dcm`];
+//!   its DCM is [`quat::dcm`];
 //! - Euler angles are the aerospace 3-2-1 sequence (yaw psi about z, then pitch theta about
 //!   the new y, then roll phi about the new x), in radians, of frame B relative to frame A;
 //! - the kinematic equation is `q_dot = 1/2 q (x) (0, omega_b)` with `omega_b` the angular

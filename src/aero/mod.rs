@@ -7,8 +7,9 @@
 //!   sign readings of `vehicles.md` §1.6), in total-angle-of-attack form; it also represents
 //!   the NESC sphere (constant C_D only);
 //! - [`Aircraft`]: stability-and-control derivatives (seeds 001, 002; Beard and McLain, *Small
-//!   Unmanned Aircraft*, 2012, ch. 4), with Beard's stall blending, drag polar and simple
-//!   propeller; it also represents the NESC brick (rate damping only).
+//!   Unmanned Aircraft*, 2012, ch. 4), with Beard's stall blending, drag polar, and Beard's
+//!   simple propeller or McLain's DC motor and propeller; it also represents the NESC brick
+//!   (rate damping only).
 //!
 //! Frames and units: body axes x forward, y right, z down; SI units, angles and deflections in
 //! rad, throttle a fraction 0..1. Forces are body-axis components; moments are about the moment
@@ -28,7 +29,8 @@
 //!
 //! Controls: [`Controls`] holds four values, whose meaning depends on the model (canards
 //! delta_1..delta_4 for [`Axisymmetric`]; elevator, aileron, rudder and throttle for
-//! [`Aircraft`]). They come from a [`ControlSchedule`] in time, or from trim.
+//! [`Aircraft`]). They come from a [`ControlSchedule`] in time, from trim, or from the flight
+//! computer ([`crate::sim::control`], which drives the canards through seed 003's mixer).
 //!
 //! No allocation, I/O or global state here; every evaluation is a pure function of its inputs.
 

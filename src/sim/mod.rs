@@ -106,7 +106,7 @@ pub struct Drag {
 /// Mass properties of a rigid body, full (at ignition) and empty (after burnout), in body
 /// axes (x forward, y right, z down) relative to the vehicle's structural reference point.
 /// Between the two they are interpolated linearly in the delivered impulse fraction, i.e.
-/// linearly in burned propellant mass (seed 003's assumption, vehicles.md §1.1 [A]).
+/// linearly in burned propellant mass (seed 003's assumption, vehicles.md §1.1, marked A).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MassProperties {
     /// CG position, full, m.
@@ -222,7 +222,7 @@ pub struct RunInputs {
     pub run_index: u64,
     /// The trim the run starts from, if it was trimmed.
     pub trim: Option<trim::Trim>,
-    /// The flight computer's control law, if any (6-DOF aircraft).
+    /// The flight computer's control law, if any (6-DOF aircraft or canard body of revolution).
     pub control: Option<control::ControlLaw>,
 }
 

@@ -1,5 +1,6 @@
 //! Raw serde types of the campaign's `control:` block: the flight computer of a 6-DOF aircraft
-//! (state feedback about trim, PID loops, actuators; see [`crate::sim::control`]). Values are
+//! or canard body of revolution (state feedback about trim, PID loops, actuators; see
+//! [`crate::sim::control`]). Values are
 //! SI (gains in control units per SI unit of the state: rad per rad, rad per rad/s, throttle per
 //! m/s), angles of the actuator limits in degrees (`_deg`). Unknown keys are rejected.
 

@@ -113,7 +113,7 @@ pub struct CampaignSpec {
     /// Trim every run in steady straight flight before it starts (6-DOF aircraft).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trim: Option<TrimSpec>,
-    /// The flight computer: state feedback, PID loops and actuators (6-DOF aircraft).
+    /// The flight computer: state feedback, PID loops and actuators (6-DOF aircraft or canard body of revolution).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub control: Option<control::ControlSpec>,
     /// What to write.
