@@ -350,11 +350,7 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
                 let n = model.states.len() - 2;
                 anyhow::ensure!(si < n, "--zn: the loop must measure a state other than north_m or east_m");
                 let a = model.a.view((0, 0), (n, n)).into_owned();
-                // The channel's column: B times the controls that the channel moves.
-                let mut unit = [0.0; 4];
-                unit[ci] = 1.0;
-                let moves = mixer.to_controls(unit);
-                let b: Vec<f64> = (0..n).map(|i| (0..4).map(|j| model.b[(i, j)] * moves[j]).sum()).collect();
+                let b: Vec<f64> = model.channel_column(mixer, ci).into_iter().take(n).collect();
                 let c: Vec<f64> = (0..n).map(|j| if j == si { 1.0 } else { 0.0 }).collect();
                 match sortie::linear::zn::ultimate(&a, &b, &c, tau) {
                     None => println!(

@@ -99,6 +99,16 @@ pub struct LinearModel {
 }
 
 impl LinearModel {
+    /// The column of B that control channel `channel` of a law with `mixer` moves (B times the
+    /// controls the channel's unit value sets; B's own column for [`Mixer::Direct`]).
+    #[must_use]
+    pub fn channel_column(&self, mixer: crate::sim::control::Mixer, channel: usize) -> Vec<f64> {
+        let mut unit = [0.0; 4];
+        unit[channel] = 1.0;
+        let moves = mixer.to_controls(unit);
+        (0..self.b.nrows()).map(|i| (0..4).map(|j| self.b[(i, j)] * moves[j]).sum()).collect()
+    }
+
     /// The longitudinal block of A (u, w, q, theta, altitude).
     #[must_use]
     pub fn a_longitudinal(&self) -> DMatrix<f64> {

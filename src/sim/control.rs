@@ -46,6 +46,7 @@
 
 use crate::aero::Controls;
 use crate::math::{Vec3, mul_vec, quat};
+use ix::{ALT, EAST, NORTH, PHI, PSI, Q, R, THETA};
 
 /// Number of states of the feedback vector, which is also the state of the linear models
 /// ([`crate::linear::system::STATES`]).
@@ -98,8 +99,6 @@ pub mod ix {
     /// The lateral-directional states.
     pub const LATERAL: std::ops::Range<usize> = 5..10;
 }
-
-use ix::{ALT, EAST, NORTH, PHI, PSI, Q, R, THETA};
 
 /// Names of the control channels of an aircraft, in the order of [`Controls`].
 pub const CHANNEL_NAMES: [&str; 4] = ["elevator", "aileron", "rudder", "throttle"];
