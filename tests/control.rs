@@ -404,3 +404,50 @@ fn roll_loops() -> serde_json::Value {
     assert_eq!((pid[0].name.as_str(), pid[1].name.as_str()), ("roll_angle", "roll_rate"));
     serde_json::to_value(&pid[..2]).unwrap()
 }
+
+/// LinCov linearises PID loops too (integrals, filtered derivatives and cascades as augmented
+/// states; the airspeed measurement sees the gusts): the Aerosonde with seed 001's pitch and
+/// airspeed holds and the roll hold (campaigns/aerosonde_linear.yaml, set-point steps at 10 and
+/// 30 s included in the nominal) at the lowest tabulated intensity (exceedance probability 0.2,
+/// with the angular gust components). At 60 s the altitude, cross-track, bank and heading RMS
+/// of 400 nonlinear runs contain LinCov's within their 95 % confidence intervals (widened by
+/// 2 %, as above).
+#[test]
+fn lincov_with_pid_loops_agrees_with_monte_carlo() {
+    let winds = r#"[{"name": "still_air", "kind": "none"}, {"name": "dryden_low", "kind": "none",
+        "turbulence": {"model": "dryden_8785c", "exceedance": 0.2, "w20_mps": 2.0, "span_m": 2.9}}]"#;
+    let ov = vec![("winds".to_string(), winds.to_string())];
+    let loaded = load_campaign(&campaign("aerosonde_linear.yaml"), &ov).unwrap();
+    let plan = &loaded.plan;
+    let wi = plan.wind_index("dryden_low").unwrap();
+    let nominal = plan.nominal(0, wi).unwrap();
+    let t0 = std::time::Instant::now();
+    let lc = sortie::linear::lincov::lincov(&nominal, &Default::default()).unwrap();
+    println!("lincov: {:.1} ms", t0.elapsed().as_secs_f64() * 1e3);
+    let mut still = nominal.clone();
+    still.wind = sortie::wind::WindField::calm();
+    still.trajectory_every_s = Some(60.0);
+    let end = |inp: &RunInputs| simulate(inp).unwrap().trajectory.last().cloned().unwrap();
+    let nom = end(&still);
+    let mut mc: [Vec<f64>; 4] = Default::default();
+    for s in 0..400 {
+        let mut inp = plan.run(plan.run_index_of(s, 0, wi)).inputs.unwrap();
+        inp.trajectory_every_s = Some(60.0);
+        let p = end(&inp);
+        assert_eq!(p.t_s, 60.0);
+        let (a, b) = (p.attitude_deg.unwrap(), nom.attitude_deg.unwrap());
+        mc[0].push(p.alt_m - nom.alt_m);
+        mc[1].push(p.pos_ned_m[1] - nom.pos_ned_m[1]);
+        mc[2].push(a[0] - b[0]);
+        mc[3].push((a[2] - b[2] + 180.0).rem_euclid(360.0) - 180.0);
+    }
+    let deg = 180.0 / std::f64::consts::PI;
+    for (k, (var, scale)) in
+        [("alt_m", 1.0), ("crosstrack_m", 1.0), ("phi_rad", deg), ("psi_rad", deg)].into_iter().enumerate()
+    {
+        let l = lc.final_rms("total", var).unwrap() * scale;
+        let (s, lo, hi) = rms_ci(&mc[k]);
+        println!("{var}: lincov {l:.4}, Monte Carlo {s:.4} (95 % CI {lo:.4} .. {hi:.4})");
+        assert!(l > lo * 0.98 && l < hi * 1.02, "{var}: {l} outside [{lo}, {hi}]");
+    }
+}
