@@ -85,11 +85,13 @@ impl Realisation {
     #[inline]
     pub fn at(&mut self, t_s: f64, airspeed_mps: f64, agl_m: f64) -> TurbulenceSample {
         let mut x = (t_s / self.config.grid_dt_s).max(0.0);
-        // A time on the grid (up to rounding) takes the grid sample itself.
-        if (x - x.round()).abs() < 1e-9 {
-            x = x.round();
+        // A time on the grid (up to rounding) takes the grid sample itself. (x ≥ 0, so the
+        // casts truncate: x + 0.5 to the nearest grid index, x to its floor; no library calls.)
+        let nearest = (x + 0.5) as i64 as f64;
+        if (x - nearest).abs() < 1e-9 {
+            x = nearest;
         }
-        let k = x.floor() as u64;
+        let k = x as i64 as u64;
         while self.first_k + (self.samples.len() as u64) < k + 2 {
             self.step(airspeed_mps, agl_m);
         }
@@ -128,8 +130,8 @@ pub fn axes_sin_cos(agl_m: f64, steady_ned_mps: [f64; 3], v_rel_ned_mps: [f64; 3
         let h = (x * x + y * y).sqrt();
         if h > 0.0 { (y / h, x / h, h) } else { (0.0, 1.0, 0.0) }
     };
-    let wh = (steady_ned_mps[0] * steady_ned_mps[0] + steady_ned_mps[1] * steady_ned_mps[1]).sqrt();
     if agl_m < LOW_ALTITUDE_AGL_M {
+        let wh = (steady_ned_mps[0] * steady_ned_mps[0] + steady_ned_mps[1] * steady_ned_mps[1]).sqrt();
         let (sh, ch, _) = if wh > 0.1 {
             unit(steady_ned_mps[0], steady_ned_mps[1])
         } else {

@@ -116,11 +116,17 @@
 //! σ_u √(2 V Δt / L_u) for small steps. It is exact and stable at any step, so the statistics do
 //! not depend on Δt, and because the states keep unit covariance whatever r, the airspeed, σ and
 //! L (hence the altitude) may change from step to step without transients. The initial state is
-//! drawn from the stationary distribution. Closed forms: Dryden u (first order) and Dryden v, w
+//! drawn from the stationary distribution. The Dryden filters are discretised in closed form at
+//! every step, from one exponential per distinct step length: u and p (first order), v and w
 //! (double pole: Φ = e^(−r) [[1 + r, r], [−r, 1 − r]], with the series of Q₁₁ = P(3, 2r) for
-//! small r to avoid cancellation); von Kármán and the rate filters (the v or w filter augmented
-//! by the rate state) use scaling and squaring of the Taylor series of Φ and Q (Van Loan's
-//! integral), which has no cancellation at small r and no overflow at large r. An exact
+//! small r to avoid cancellation), and the v or w filter augmented by its rate state
+//! ([`dryden_rate_step`]: Φ's rate row from two exponential integrals, Q = P − Φ P Φᵀ with the
+//! augmented stationary covariance P in closed form, for steps of at least
+//! [`RATE_CLOSED_FORM_MIN_R`] scale lengths). von Kármán, and the Dryden rate filters in
+//! shorter steps, use scaling and squaring of the Taylor series of Φ and Q (Van Loan's
+//! integral), which has no cancellation at small r and no overflow at large r; that costs
+//! thousands of operations, so its results are memoised by the step length rounded to a
+//! logarithmic grid ([`quantise`]). An exact
 //! n-state update needs n normal draws per step, so each velocity axis draws n of them
 //! (Dryden: u 1, v 2, w 2; von Kármán: u 2, v 3, w 3), and the v and w axes one more for the part
 //! of r_g and q_g not explained by them — drawn even without a span, so that the velocities do
@@ -153,6 +159,9 @@
 
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
+
+/// √3 (correctly rounded, the value of `3f64.sqrt()`).
+const SQRT_3: f64 = 1.732_050_807_568_877_2;
 
 use rand_distr::{Distribution, StandardNormal};
 
@@ -809,7 +818,7 @@ impl Shape {
             n: 2,
             a,
             b: [0.0, 2.0, 0.0, 0.0],
-            c: [0.5, 0.5 * 3f64.sqrt(), 0.0, 0.0],
+            c: [0.5, 0.5 * SQRT_3, 0.0, 0.0],
             r_cap: 60.0,
         }
     }
@@ -868,14 +877,8 @@ impl Shape {
     fn discretise(&self, r: f64) -> (Matrix, Matrix) {
         let r = r.min(self.r_cap);
         match self.kind {
-            Kind::FirstOrder => {
-                let mut phi = ZERO;
-                let mut l = ZERO;
-                phi[0][0] = (-r).exp();
-                l[0][0] = (-(-2.0 * r).exp_m1()).sqrt();
-                (phi, l)
-            }
-            Kind::DoublePole => double_pole_discretise(r),
+            Kind::FirstOrder => first_order_discretise((-r).exp_m1()),
+            Kind::DoublePole => double_pole_discretise(r, (-r).exp_m1()),
             Kind::General => {
                 let (phi, q) = lti_discretise(self.n, &self.a, &self.b, r);
                 (phi, cholesky(self.n, &q))
@@ -884,38 +887,79 @@ impl Shape {
     }
 }
 
-/// Closed-form (Φ, chol Q) of the normalised Dryden transverse filter over r.
-fn double_pole_discretise(r: f64) -> (Matrix, Matrix) {
-    let e = (-r).exp();
-    let u = 2.0 * r;
-    let e2 = (-u).exp();
+/// Coefficients of Q₁₁(u) = P(3, u) = (u³/2) Σₖ (−u)ᵏ / (k! (k + 3)) of the double-pole filter,
+/// for u < 0.1 (twelve terms: the next is below 1e-18 of the sum).
+const Q11_SERIES: [f64; 12] = {
+    let mut c = [0.0; 12];
+    let (mut k, mut factorial) = (0, 1.0);
+    while k < 12 {
+        c[k] = 1.0 / (factorial * (k as f64 + 3.0));
+        k += 1;
+        factorial *= k as f64;
+    }
+    c
+};
+
+/// Closed-form (Φ, chol Q) of the normalised first-order filter over a step r, given
+/// `em` = e^(−r) − 1 (`(-r).exp_m1()`): Φ = e^(−r), Q = 1 − e^(−2r) = −em (2 + em).
+#[inline]
+fn first_order_discretise(em: f64) -> (Matrix, Matrix) {
     let mut phi = ZERO;
-    phi[0][0] = e * (1.0 + r);
-    phi[0][1] = e * r;
-    phi[1][0] = -e * r;
-    phi[1][1] = e * (1.0 - r);
+    let mut l = ZERO;
+    phi[0][0] = 1.0 + em;
+    l[0][0] = (-em * (2.0 + em)).sqrt();
+    (phi, l)
+}
+
+/// Closed-form (Φ, chol Q) of the normalised Dryden transverse filter over r, given
+/// `em` = e^(−r) − 1, as matrices.
+fn double_pole_discretise(r: f64, em: f64) -> (Matrix, Matrix) {
+    let s = double_pole_step(r, em);
+    let (mut phi, mut l) = (ZERO, ZERO);
+    for (row, from) in phi.iter_mut().zip(&s.phi) {
+        row[..2].copy_from_slice(from);
+    }
+    (l[0][0], l[1][0], l[1][1]) = (s.l00, s.l10, s.l11);
+    (phi, l)
+}
+
+/// One step of the normalised Dryden transverse filter: Φ and the lower Cholesky factor
+/// [[l00, 0], [l10, l11]] of Q.
+#[derive(Debug, Clone, Copy)]
+struct DoublePoleStep {
+    phi: [[f64; 2]; 2],
+    l00: f64,
+    l10: f64,
+    l11: f64,
+}
+
+/// The closed-form [`DoublePoleStep`] over r, given `em` = e^(−r) − 1 (one exponential per
+/// step: e^(−2r) = (e^(−r))², 1 − e^(−2r) = −em (2 + em)).
+#[inline]
+fn double_pole_step(r: f64, em: f64) -> DoublePoleStep {
+    let e = 1.0 + em;
+    let u = 2.0 * r;
+    let e2 = e * e;
+    let phi = [[e * (1.0 + r), e * r], [-e * r, e * (1.0 - r)]];
     // Q11 = P(3, u) = 1 - e^-u (1 + u + u²/2), by its series for small u (cancellation).
     let q11 = if u < 0.1 {
-        let mut term = 0.5 * u * u * u;
-        let mut sum = term / 3.0;
-        for k in 1..16 {
-            let kf = f64::from(k);
-            term *= -u / kf;
-            sum += term / (kf + 3.0);
+        let mut sum = Q11_SERIES[Q11_SERIES.len() - 1];
+        for c in Q11_SERIES.iter().rev().skip(1) {
+            sum = sum * -u + c;
         }
-        sum
+        0.5 * u * u * u * sum
     } else {
         1.0 - e2 * (1.0 + u + 0.5 * u * u)
     };
     let q12 = 0.5 * u * u * e2;
-    let q22 = -(-u).exp_m1() + e2 * (u - 0.5 * u * u);
-    let mut l = ZERO;
-    if q11 > 0.0 {
-        l[0][0] = q11.sqrt();
-        l[1][0] = q12 / l[0][0];
-    }
-    l[1][1] = (q22 - l[1][0] * l[1][0]).max(0.0).sqrt();
-    (phi, l)
+    let q22 = -em * (2.0 + em) + e2 * (u - 0.5 * u * u);
+    let (l00, l10) = if q11 > 0.0 {
+        let l00 = q11.sqrt();
+        (l00, q12 / l00)
+    } else {
+        (0.0, 0.0)
+    };
+    DoublePoleStep { phi, l00, l10, l11: (q22 - l10 * l10).max(0.0).sqrt() }
 }
 
 /// Draws one standard normal.
@@ -961,12 +1005,6 @@ impl<K: Ord + Copy, V> Memo<K, V> {
         }
         &self.current.as_ref().expect("memo just filled").1
     }
-
-    /// The value in use, if any.
-    #[cfg(test)]
-    fn current(&self) -> Option<&V> {
-        self.current.as_ref().map(|(_, v)| v)
-    }
 }
 
 /// Rows of the augmented (filter + rate) discretisation.
@@ -1009,6 +1047,100 @@ fn augmented(shape: &Shape, rho: f64) -> (usize, Matrix, Vector) {
     (n + 1, a, b)
 }
 
+/// Shortest step (in scale lengths) of the closed-form Dryden rate step
+/// ([`dryden_rate_step`]): from there up its rate row of Q agrees with Van Loan's integral to
+/// 1e-9 (the cross-covariance with the filter's first state, of order r² against r³ for that
+/// state's variance, comes from a difference of order-one terms); shorter steps use
+/// [`lti_discretise`]. Below 1e-4 scale lengths per step only at a few m/s.
+const RATE_CLOSED_FORM_MIN_R: f64 = 1e-4;
+
+/// (cA)₀ and (cA)₁ of the normalised double-pole filter (c = [1/2, √3/2], A = [[0, 1], [−1, −2]]):
+/// the rate state is driven by ρ⁻¹ (cA z + cB ε), cB = √3.
+const DP_CA: [f64; 2] = [-0.5 * SQRT_3, 0.5 - SQRT_3];
+
+/// Stationary covariance of the Dryden transverse filter (states z, unit covariance) augmented
+/// by its rate state q, for 1/ρ = `inv_rho`: (cov(z, q), var q). From the Lyapunov equation
+/// A P + P Aᵀ + B Bᵀ = 0 of the augmented system, whose (z, q) block is
+/// (A − I/ρ) p = −(cA + 2√3 e₂)ᵀ / ρ (det (A − I/ρ) = (1 + 1/ρ)²) and whose (q, q) entry is
+/// var q = cA·p + 3 / (2ρ).
+fn dryden_rate_stationary(inv_rho: f64) -> ([f64; 2], f64) {
+    let [a0, a1] = DP_CA;
+    let (r0, r1) = (-inv_rho * a0, -inv_rho * (a1 + 2.0 * SQRT_3));
+    let det = (1.0 + inv_rho) * (1.0 + inv_rho);
+    let p = [((-2.0 - inv_rho) * r0 - r1) / det, (r0 - inv_rho * r1) / det];
+    (p, a0 * p[0] + a1 * p[1] + 1.5 * inv_rho)
+}
+
+/// E₁(x) = (1 − e^(−x)) / x and E₂(x) = (1 − e^(−x) (1 + x)) / x² for x ≥ 0, given
+/// `em` = e^(−x) − 1; E₂ by its series Σₖ (−x)ᵏ (k + 1) / (k + 2)! below x = 1/2 (cancellation).
+fn e1_e2(x: f64, em: f64) -> (f64, f64) {
+    if x < 0.5 {
+        let (mut e2, mut term, mut factorial) = (0.0, 1.0, 2.0);
+        for k in 0..16 {
+            let kf = f64::from(k);
+            e2 += term * (kf + 1.0) / factorial;
+            term *= -x;
+            factorial *= kf + 3.0;
+        }
+        let e1 = if x > 0.0 { -em / x } else { 1.0 };
+        (e1, e2)
+    } else {
+        (-em / x, (-em - x * (1.0 + em)) / (x * x))
+    }
+}
+
+/// The closed-form joint step of the Dryden transverse filter and its rate state over r, for
+/// ρ, given e = e^(−r) and the filter's own step `z_step` (Φ_z and chol Q_z).
+///
+/// The rate row of Φ is φ = ρ⁻¹ ∫₀^r e^(−(r−s)/ρ) cA Φ_z(s) ds with cA Φ_z(s) =
+/// e^(−s) (cA + (cA₀ − cA₁) s [1, 1]), and with μ = 1/ρ − 1:
+///
+/// ```text
+/// μ ≥ 0, x = μ r:    φⱼ = e^(−r) r / ρ · ((cAⱼ + d r) E₁(x) − d r E₂(x)),   e_q = e^(−r) e^(−x)
+/// μ < 0, y = −μ r:   φⱼ = e^(−r/ρ) r / ρ · (cAⱼ E₁(y) + d r E₂(y)),        e_q = e^(−r/ρ)
+/// ```
+///
+/// (d = cA₀ − cA₁, E₁ and E₂ of [`e1_e2`], only ever at non-negative arguments, so nothing
+/// overflows), and Q = P − Φ P Φᵀ with P the stationary covariance
+/// ([`dryden_rate_stationary`]). The same values as [`lti_discretise`] of the augmented system
+/// ([`augmented`]) to rounding, at the cost of one exponential.
+fn dryden_rate_step(r: f64, rho: f64, e: f64, z_step: &DoublePoleStep) -> RateStep {
+    let [a0, a1] = DP_CA;
+    let d = a0 - a1;
+    let inv_rho = 1.0 / rho;
+    let mu = inv_rho - 1.0;
+    let (phi0, phi1, e_q) = if mu >= 0.0 {
+        let x = mu * r;
+        let em = (-x).exp_m1();
+        let (e1, e2) = e1_e2(x, em);
+        let k = e * r * inv_rho;
+        let common = d * r * (e1 - e2);
+        (k * (a0 * e1 + common), k * (a1 * e1 + common), e * (1.0 + em))
+    } else {
+        let y = -mu * r;
+        let e_q = (-r * inv_rho).exp();
+        let (e1, e2) = e1_e2(y, (-y).exp_m1());
+        let k = e_q * r * inv_rho;
+        let common = d * r * e2;
+        (k * (a0 * e1 + common), k * (a1 * e1 + common), e_q)
+    };
+    let (p, s) = dryden_rate_stationary(inv_rho);
+    // Q_zq = p − Φ_z (φᵀ + e_q p), Q_qq = s − (|φ|² + 2 e_q φ·p + e_q² s).
+    let (phi_z, l) = (&z_step.phi, z_step);
+    let g = [phi0 + e_q * p[0], phi1 + e_q * p[1]];
+    let q_z =
+        [p[0] - (phi_z[0][0] * g[0] + phi_z[0][1] * g[1]), p[1] - (phi_z[1][0] * g[0] + phi_z[1][1] * g[1])];
+    let q_qq = s - (phi0 * phi0 + phi1 * phi1 + 2.0 * e_q * (phi0 * p[0] + phi1 * p[1]) + e_q * e_q * s);
+    // Lower Cholesky extension: l_z l_row = Q_zq, l_own² = Q_qq − |l_row|².
+    let l0 = if l.l00 > 0.0 { q_z[0] / l.l00 } else { 0.0 };
+    let l1 = if l.l11 > 0.0 { (q_z[1] - l.l10 * l0) / l.l11 } else { 0.0 };
+    RateStep {
+        phi_row: [phi0, phi1, e_q, 0.0],
+        l_row: [l0, l1, 0.0, 0.0],
+        l_own: (q_qq - l0 * l0 - l1 * l1).max(0.0).sqrt(),
+    }
+}
+
 impl Rate {
     fn new(length_m: f64) -> Self {
         Rate { length_m, q: 0.0, started: false, cache: Memo::new(true) }
@@ -1023,26 +1155,31 @@ impl Rate {
     /// filter's initial draw (unit covariance), with the extra normal `extra0`.
     fn start(&mut self, shape: &Shape, z: &Vector, extra0: f64, rho: f64) {
         let n = shape.n;
-        let (m, a, b) = augmented(shape, rho);
-        let (p, _) = lti_stationary(m, &a, &b);
+        let (p_zq, p_qq) = if shape.kind == Kind::DoublePole {
+            let (p, s) = dryden_rate_stationary(1.0 / rho);
+            ([p[0], p[1], 0.0, 0.0], s)
+        } else {
+            let (m, a, b) = augmented(shape, rho);
+            let (p, _) = lti_stationary(m, &a, &b);
+            (std::array::from_fn(|i| p[i][n]), p[n][n])
+        };
         let mut q = 0.0;
         let mut explained = 0.0;
         for i in 0..n {
-            q += p[i][n] * z[i];
-            explained += p[i][n] * p[i][n];
+            q += p_zq[i] * z[i];
+            explained += p_zq[i] * p_zq[i];
         }
-        self.q = q + (p[n][n] - explained).max(0.0).sqrt() * extra0;
+        self.q = q + (p_qq - explained).max(0.0).sqrt() * extra0;
         self.started = true;
     }
 
-    /// Advances jointly with the filter: `z` is the filter state before the step, `eta` the
-    /// filter's normals followed by the rate's own normal (`eta[n]`), `l_z` the filter's
-    /// chol Q over `r`.
-    fn advance(&mut self, shape: &Shape, z: &Vector, eta: &Vector, r: f64, rho: f64, l_z: &Matrix) {
+    /// The joint step of a general (von Kármán) filter with the rate, by [`lti_discretise`] of
+    /// the augmented system, memoised: `l_z` is the filter's chol Q over `r`.
+    fn general_step(&mut self, shape: &Shape, r: f64, rho: f64, l_z: &Matrix) -> &RateStep {
         let n = shape.n;
         let r = r.min(shape.r_cap.max(60.0 * rho));
         let key = (r.to_bits(), rho.to_bits());
-        let c = self.cache.get(key, || {
+        self.cache.get(key, || {
             let (m, a, b) = augmented(shape, rho);
             let (phi, q) = lti_discretise(m, &a, &b, r);
             let mut phi_row = [0.0; NMAX];
@@ -1056,12 +1193,20 @@ impl Rate {
             let explained: f64 = l_row.iter().map(|x| x * x).sum();
             let l_own = (q[n][n] - explained).max(0.0).sqrt();
             RateStep { phi_row, l_row, l_own }
-        });
-        let mut q = c.phi_row[n] * self.q + c.l_own * eta[n];
+        })
+    }
+}
+
+impl RateStep {
+    /// The rate state after the step `self` from `q`, jointly with the `n` filter states `z`
+    /// (before the step): `eta` holds the filter's normals followed by the rate's own (`eta[n]`).
+    fn apply(&self, n: usize, q: f64, z: &Vector, eta: &Vector) -> f64 {
+        let c = self;
+        let mut q = c.phi_row[n] * q + c.l_own * eta[n];
         for i in 0..n {
             q += c.phi_row[i] * z[i] + c.l_row[i] * eta[i];
         }
-        self.q = q;
+        q
     }
 }
 
@@ -1124,28 +1269,47 @@ impl Channel {
         }
     }
 
-    /// Advances over `r` (distance in scale lengths); `rho` is the rate filter's ρ.
-    fn advance(&mut self, rng: &mut StreamRng, r: f64, rho: f64) {
+    /// Advances over `r` (distance in scale lengths); `rho` is the rate filter's ρ; `em` is
+    /// e^(−min(r, r_cap)) − 1, which the Dryden shapes use (several channels may share it).
+    ///
+    /// The Dryden shapes are discretised in closed form at every step; the general (von
+    /// Kármán) ones by [`lti_discretise`] at the [`quantise`]d step, memoised.
+    fn advance(&mut self, rng: &mut StreamRng, r: f64, rho: f64, em: f64) {
         let n = self.shape.n;
         let mut eta = [0.0; NMAX];
         for x in eta.iter_mut().take(n) {
             *x = normal(rng);
         }
-        let own = if self.extra { normal(rng) } else { 0.0 };
-        let r = quantise(r);
-        let r_bits = r.min(self.shape.r_cap).to_bits();
-        let shape = &self.shape;
-        let step = self.cache.get(r_bits, || {
-            let (phi, l) = shape.discretise(r);
-            ChannelStep { phi, l }
-        });
+        eta[n] = if self.extra { normal(rng) } else { 0.0 };
         let z = self.z;
-        if let Some(rate) = self.rate.as_mut() {
-            eta[n] = own;
-            rate.advance(&self.shape, &z, &eta, r, quantise(rho), &step.l);
-        }
-        for i in 0..n {
-            self.z[i] = (0..n).map(|k| step.phi[i][k] * z[k] + step.l[i][k] * eta[k]).sum();
+        let r_cap = self.shape.r_cap;
+        // The closed-form rate step loses digits of its cross-covariance to cancellation in
+        // very short steps: there the general one.
+        let general = self.shape.kind == Kind::General || (self.rate.is_some() && r < RATE_CLOSED_FORM_MIN_R);
+        if general {
+            let r = quantise(r);
+            let shape = &self.shape;
+            let step = self.cache.get(r.min(r_cap).to_bits(), || {
+                let (phi, l) = shape.discretise(r);
+                ChannelStep { phi, l }
+            });
+            if let Some(rate) = self.rate.as_mut() {
+                let c = rate.general_step(shape, r, quantise(rho), &step.l).clone();
+                rate.q = c.apply(n, rate.q, &z, &eta);
+            }
+            for i in 0..n {
+                self.z[i] = (0..n).map(|k| step.phi[i][k] * z[k] + step.l[i][k] * eta[k]).sum();
+            }
+        } else if self.shape.kind == Kind::FirstOrder {
+            self.z[0] = (1.0 + em) * z[0] + (-em * (2.0 + em)).sqrt() * eta[0];
+        } else {
+            let s = double_pole_step(r.min(r_cap), em);
+            if let Some(rate) = self.rate.as_mut() {
+                let e = if r <= r_cap { 1.0 + em } else { (-r).exp() };
+                rate.q = dryden_rate_step(r, rho, e, &s).apply(n, rate.q, &z, &eta);
+            }
+            self.z[0] = s.phi[0][0] * z[0] + s.phi[0][1] * z[1] + s.l00 * eta[0];
+            self.z[1] = s.phi[1][0] * z[0] + s.phi[1][1] * z[1] + s.l10 * eta[0] + s.l11 * eta[1];
         }
     }
 }
@@ -1162,6 +1326,10 @@ pub struct Turbulence {
     v: Channel,
     w: Channel,
     p: Channel,
+    /// [`sigma_p_coefficient`] / (b²)^(1/3) (NaN without a span).
+    sigma_p_per_span: f64,
+    /// The last L_w (8785C, m) and its cube root.
+    cbrt_l_w: (f64, f64),
 }
 
 /// √0.1 π (π/4)^(1/6): σ_p = this σ_w / (L_w^(1/3) b^(2/3)) (8785C L_w).
@@ -1201,7 +1369,19 @@ impl Turbulence {
         let v = Channel::new(Shape::transverse(form), rv, true, rate(3.0));
         let w = Channel::new(Shape::transverse(form), rw, true, rate(4.0));
         let p = Channel::new(Shape::first_order(), rp, false, None);
-        Ok(Turbulence { form, span_m, grid_dt_s, rngs, u, v, w, p })
+        let sigma_p_per_span = span_m.map_or(f64::NAN, |b| sigma_p_coefficient() / (b * b).cbrt());
+        Ok(Turbulence {
+            form,
+            span_m,
+            grid_dt_s,
+            rngs,
+            u,
+            v,
+            w,
+            p,
+            sigma_p_per_span,
+            cbrt_l_w: (f64::NAN, f64::NAN),
+        })
     }
 
     /// The spectral form.
@@ -1238,11 +1418,17 @@ impl Turbulence {
         let ds = if airspeed_mps > 0.0 { airspeed_mps * self.grid_dt_s } else { 0.0 };
         if ds > 0.0 {
             let [ru, rv, rw, rp] = &mut self.rngs;
-            self.u.advance(ru, ds / l_u, 1.0);
-            self.v.advance(rv, ds / l_v, rho_r);
-            self.w.advance(rw, ds / l_w, rho_q);
+            let (r_u, r_v, r_w) = (ds / l_u, ds / l_v, ds / l_w);
+            // e^(−r) − 1 of the Dryden steps; above 2000 ft the three lengths are equal.
+            let em_u = (-r_u.min(self.u.shape.r_cap)).exp_m1();
+            let em_v = if r_v == r_u { em_u } else { (-r_v.min(self.v.shape.r_cap)).exp_m1() };
+            let em_w = if r_w == r_v { em_v } else { (-r_w.min(self.w.shape.r_cap)).exp_m1() };
+            self.u.advance(ru, r_u, 1.0, em_u);
+            self.v.advance(rv, r_v, rho_r, em_v);
+            self.w.advance(rw, r_w, rho_q, em_w);
             if let Some(b) = self.span_m {
-                self.p.advance(rp, ds * PI / (4.0 * b), 1.0);
+                let r_p = ds * PI / (4.0 * b);
+                self.p.advance(rp, r_p, 1.0, (-r_p.min(self.p.shape.r_cap)).exp_m1());
             }
         }
         let mut sample = TurbulenceSample {
@@ -1251,8 +1437,11 @@ impl Turbulence {
             w_mps: params.sigma_w_mps * self.w.output(),
             ..TurbulenceSample::default()
         };
-        if let Some(b) = self.span_m {
-            let sigma_p = sigma_p_coefficient() * params.sigma_w_mps / (l_w.cbrt() * (b * b).cbrt());
+        if self.span_m.is_some() {
+            if self.cbrt_l_w.0 != l_w {
+                self.cbrt_l_w = (l_w, l_w.cbrt());
+            }
+            let sigma_p = self.sigma_p_per_span * params.sigma_w_mps / self.cbrt_l_w.1;
             sample.p_rps = sigma_p * self.p.output();
             sample.q_rps = -params.sigma_w_mps / l_w * self.w.rate.as_ref().map_or(0.0, |r| r.q);
             sample.r_rps = params.sigma_v_mps / l_v * self.v.rate.as_ref().map_or(0.0, |r| r.q);
@@ -1745,6 +1934,11 @@ mod tests {
         }
     }
 
+    /// The double-pole discretisation over r.
+    fn dp(r: f64) -> (Matrix, Matrix) {
+        Shape::double_pole().discretise(r)
+    }
+
     #[test]
     fn discretisation_matches_reference_values() {
         // u, §5.1, Δt = 0.01 s: a = e^(−VΔt/L_u), b = σ_u √(1 − a²).
@@ -1753,7 +1947,7 @@ mod tests {
         assert!(close(phi[0][0], 0.998_099_180, 2e-9));
         assert!(close(p.sigma_u_mps * l[0][0], 0.127_568_4, 5e-7));
         // w, r = 0.005.
-        let (phi, l) = double_pole_discretise(0.005);
+        let (phi, l) = dp(0.005);
         let want = [[0.999_987_54, 0.004_975_06], [-0.004_975_06, 0.990_037_42]];
         for i in 0..2 {
             for j in 0..2 {
@@ -1768,7 +1962,7 @@ mod tests {
                 && rel_close(q22, 1.980_116e-2, 1e-6)
         );
         // v, r = 0.00190263.
-        let [q11, q12, q22] = q(&double_pole_discretise(0.001_902_63).1);
+        let [q11, q12, q22] = q(&dp(0.001_902_63).1);
         assert!(
             rel_close(q11, 9.1572e-9, 1e-4)
                 && rel_close(q12, 7.2125e-6, 1e-4)
@@ -1776,11 +1970,11 @@ mod tests {
         );
         // No cancellation at tiny r: Q11 = u³/6 − u⁴/8 + …, u = 2r.
         let u: f64 = 2e-6;
-        let [q11, _, _] = q(&double_pole_discretise(1e-6).1);
+        let [q11, _, _] = q(&dp(1e-6).1);
         assert!(rel_close(q11, u.powi(3) / 6.0 - u.powi(4) / 8.0 + u.powi(5) / 20.0, 1e-12));
         // Both branches of Q11 agree at the switch.
-        let below = q(&double_pole_discretise(0.05 * (1.0 - 1e-12)).1)[0];
-        let above = q(&double_pole_discretise(0.05 * (1.0 + 1e-12)).1)[0];
+        let below = q(&dp(0.05 * (1.0 - 1e-12)).1)[0];
+        let above = q(&dp(0.05 * (1.0 + 1e-12)).1)[0];
         assert!(rel_close(below, above, 1e-9));
     }
 
@@ -1828,8 +2022,11 @@ mod tests {
                 for r in [1e-7, 1e-4, 0.01, 0.3, 3.0, 100.0] {
                     let mut rate = Rate::new(f64::NAN); // the length only sets ρ, given here
                     let (phi_z, l_z) = shape.discretise(r);
-                    rate.advance(shape, &[0.0; NMAX], &[0.0; NMAX], r, rho, &l_z);
-                    let c = rate.cache.current().unwrap();
+                    let c = if shape.kind == Kind::DoublePole && r >= RATE_CLOSED_FORM_MIN_R {
+                        dryden_rate_step(r, rho, (-r).exp(), &double_pole_step(r, (-r).exp_m1()))
+                    } else {
+                        rate.general_step(shape, r, rho, &l_z).clone()
+                    };
                     let (mut f, mut g) = (ZERO, ZERO);
                     for i in 0..n {
                         f[i][..n].copy_from_slice(&phi_z[i][..n]);
@@ -1850,6 +2047,60 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn closed_form_rate_step_agrees_with_the_general_discretisation() {
+        // The Dryden rate filter's closed forms against Van Loan's integral of the augmented
+        // system, on both sides of ρ = 1 (μ = 1/ρ − 1 changes sign) and across the E₂ series.
+        let shape = Shape::double_pole();
+        for rho in [6e-4, 0.003, 0.127, 0.7, 1.0 - 1e-9, 1.0, 1.0 + 1e-9, 1.9, 12.0] {
+            let (m, a, b) = augmented(&shape, rho);
+            let (p, _) = lti_stationary(m, &a, &b);
+            let (p_zq, p_qq) = dryden_rate_stationary(1.0 / rho);
+            let scale = p_qq.sqrt();
+            for i in 0..2 {
+                assert!(
+                    close(p_zq[i], p[i][2], 1e-11 * scale),
+                    "ρ {rho}: P[{i}][2] {} vs {}",
+                    p_zq[i],
+                    p[i][2]
+                );
+            }
+            assert!(rel_close(p_qq, p[2][2], 1e-11), "ρ {rho}: P[2][2] {p_qq} vs {}", p[2][2]);
+            for r in
+                [RATE_CLOSED_FORM_MIN_R, 3e-4, 0.003, 0.05, 0.3, 0.49 * rho, 0.51 * rho, 2.0, 20.0, 300.0]
+            {
+                let l_z = shape.discretise(r).1;
+                let c = dryden_rate_step(r, rho, (-r).exp(), &double_pole_step(r, (-r).exp_m1()));
+                let (phi, q) = lti_discretise(m, &a, &b, r);
+                for (j, (got, want)) in c.phi_row.iter().zip(&phi[2]).take(m).enumerate() {
+                    let tol = 1e-12 * (1.0 + want.abs()).max(scale * 1e-3);
+                    assert!(close(*got, *want, tol), "ρ {rho} r {r}: φ[{j}] {got} vs {want}");
+                }
+                // Q's rate row from the Cholesky rows: Q_zq = l_z l_row, Q_qq = |l_row|² + l_own².
+                let q_zq = [l_z[0][0] * c.l_row[0], l_z[1][0] * c.l_row[0] + l_z[1][1] * c.l_row[1]];
+                let q_qq = c.l_row[0] * c.l_row[0] + c.l_row[1] * c.l_row[1] + c.l_own * c.l_own;
+                let tol = 1e-9 * (q[2][2] * q[0][0].max(q[1][1])).sqrt() + 1e-15 * p_qq;
+                for i in 0..2 {
+                    assert!(
+                        close(q_zq[i], q[i][2], tol),
+                        "ρ {rho} r {r}: Q[{i}][2] {} vs {}",
+                        q_zq[i],
+                        q[i][2]
+                    );
+                }
+                assert!(
+                    close(q_qq, q[2][2], 1e-9 * q[2][2] + 1e-15 * p_qq),
+                    "ρ {rho} r {r}: Q[2][2] {q_qq} vs {}",
+                    q[2][2]
+                );
+            }
+        }
+        // E₂ is continuous where its series hands over.
+        let (x0, x1) = (0.5 * (1.0 - 1e-12), 0.5 * (1.0 + 1e-12));
+        let (a, b) = (e1_e2(x0, (-x0).exp_m1()).1, e1_e2(x1, (-x1).exp_m1()).1);
+        assert!(rel_close(a, b, 1e-12), "{a} {b}");
     }
 
     #[test]
