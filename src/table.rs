@@ -45,8 +45,9 @@ pub fn uniform_spacing(x: &[f64]) -> Option<f64> {
 /// Index `i` of the segment `[x[i], x[i+1]]` that holds `v`, clamped to the end segments: the
 /// first index whose abscissa is > v, minus one. With an evenly spaced abscissa
 /// (`uniform` = 1 / spacing) the index is computed and corrected by at most one step, so the
-/// result is the same as the binary search's.
-#[inline]
+/// result is the same as the binary search's. (Always inlined: the even-grid search is a few
+/// operations, fewer than the call.)
+#[inline(always)]
 #[must_use]
 pub fn segment_of(x: &[f64], uniform: Option<f64>, v: f64) -> usize {
     let n = x.len();

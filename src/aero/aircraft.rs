@@ -384,6 +384,7 @@ impl Aircraft {
                 qs * self.span_m * c_yaw,
             ],
             thrust_n,
+            total_alpha_rad: None,
         }
     }
 }

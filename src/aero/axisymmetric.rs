@@ -297,6 +297,7 @@ impl Axisymmetric {
             ],
             moment_body_nm: [qsd * c_roll, qsd * c_pitch, qsd * c_yaw],
             thrust_n: 0.0,
+            total_alpha_rad: Some(total_alpha_rad),
         }
     }
 }

@@ -163,6 +163,10 @@ pub struct Loads {
     pub moment_body_nm: Vec3,
     /// Propulsive force along body x (included in `force_body_n`); 0 without propulsion.
     pub thrust_n: f64,
+    /// The total angle of attack when the model computed it for the loads (the
+    /// axisymmetric model, at non-zero airspeed): the value of [`total_alpha_rad`], passed on
+    /// so that it is not computed twice.
+    pub total_alpha_rad: Option<f64>,
 }
 
 /// Control positions: axisymmetric: canard deflections delta_1..delta_4 (rad); aircraft:
@@ -207,7 +211,9 @@ pub enum ControlChannel {
 }
 
 impl ControlChannel {
-    /// Value at `t_s`.
+    /// Value at `t_s`. (This and the two dispatchers above it are always inlined: a fixed
+    /// schedule is then a few loads in the derivative evaluation, not three calls.)
+    #[inline(always)]
     #[must_use]
     pub fn at(&self, t_s: f64) -> f64 {
         match self {
@@ -229,6 +235,7 @@ impl Default for ControlSchedule {
 
 impl ControlSchedule {
     /// Controls at time `t_s` from the start of the run.
+    #[inline(always)]
     #[must_use]
     pub fn at(&self, t_s: f64) -> Controls {
         Controls(std::array::from_fn(|i| self.0[i].at(t_s)))
@@ -261,6 +268,7 @@ impl Aero {
     }
 
     /// Scheduled controls at time `t_s` (all zero for [`Aero::None`]).
+    #[inline(always)]
     #[must_use]
     pub fn controls_at(&self, t_s: f64) -> Controls {
         match self {

@@ -51,6 +51,23 @@ const LAYERS: [(f64, f64, f64, f64); 8] = [
     (84_852.0, 0.0, 186.946, 0.373_383_6),
 ];
 
+/// The constant of each layer's pressure equation: R T_b for an isothermal layer (the
+/// divisor of -g0 dh in the exponent), g0 / (R lapse) for a gradient layer (the exponent of
+/// T_b / T). Evaluated at compile time with the operations the equations would repeat at
+/// every call, so the values are the same.
+const LAYER_CONSTANTS: [f64; 8] = layer_constants();
+
+const fn layer_constants() -> [f64; 8] {
+    let mut c = [0.0; 8];
+    let mut i = 0;
+    while i < LAYERS.len() {
+        let (_, lapse, tb, _) = LAYERS[i];
+        c[i] = if lapse == 0.0 { R_AIR_J_PER_KG_K * tb } else { G0_MPS2 / (R_AIR_J_PER_KG_K * lapse) };
+        i += 1;
+    }
+    c
+}
+
 /// Air properties at one point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AirState {
@@ -89,12 +106,13 @@ impl Us1976 {
         // NaN), searched from the ground up, where flights spend their time.
         let b = LAYERS.iter().take_while(|l| h >= l.0).count().saturating_sub(1);
         let (hb, lapse, tb, pb) = LAYERS[b];
+        let c = LAYER_CONSTANTS[b];
         let dh = h - hb;
         if lapse == 0.0 {
-            (tb, pb * (-G0_MPS2 * dh / (R_AIR_J_PER_KG_K * tb)).exp())
+            (tb, pb * (-G0_MPS2 * dh / c).exp())
         } else {
             let t = tb + lapse * dh;
-            (t, pb * (tb / t).powf(G0_MPS2 / (R_AIR_J_PER_KG_K * lapse)))
+            (t, pb * (tb / t).powf(c))
         }
     }
 
@@ -157,6 +175,14 @@ impl Tabulated {
         Self { temperature_k, ln_pressure, temperature_offset_k }
     }
 
+    /// The density and speed of sound of [`Tabulated::at`] (out of line, returned in
+    /// registers).
+    #[inline(never)]
+    fn density_and_speed_of_sound(&self, alt_m: f64) -> (f64, f64) {
+        let a = self.at(alt_m);
+        (a.density_kgpm3, a.speed_of_sound_mps)
+    }
+
     /// Air properties at geometric altitude `alt_m` above mean sea level.
     #[must_use]
     pub fn at(&self, alt_m: f64) -> AirState {
@@ -193,6 +219,20 @@ impl Atmosphere {
             Atmosphere::Standard(s) => s.at(alt_m),
             Atmosphere::Tabulated(t) => t.at(alt_m),
         }
+    }
+
+    /// Density (kg/m³) and speed of sound (m/s) at geometric altitude `alt_m`: the fields of
+    /// [`Atmosphere::at`] that the aerodynamic loads need. The same values; returned in
+    /// registers, so that the standard atmosphere's other fields (the viscosity) are not
+    /// computed where they are not used.
+    #[inline]
+    #[must_use]
+    pub fn density_and_speed_of_sound(&self, alt_m: f64) -> (f64, f64) {
+        let a = match self {
+            Atmosphere::Standard(s) => s.at(alt_m),
+            Atmosphere::Tabulated(t) => return t.density_and_speed_of_sound(alt_m),
+        };
+        (a.density_kgpm3, a.speed_of_sound_mps)
     }
 }
 

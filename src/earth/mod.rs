@@ -271,11 +271,12 @@ impl Earth {
     }
 
     /// Where the inertial position `r_i` (m) is at time `t_s`.
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn locate(&self, t_s: f64, r_i: Vec3) -> Local {
         // The flat Earth's few operations inline (and where the caller needs no latitude or
-        // longitude, they cost nothing); the round Earths' are out of line.
+        // longitude, they cost nothing); the round Earths' work is in the calls of
+        // `locate_round`.
         match self.model {
             EarthModel::Flat { .. } => Local {
                 lat_rad: self.lat0_rad + r_i[0] / self.r_meridian_m,
@@ -288,7 +289,11 @@ impl Earth {
         }
     }
 
-    /// [`Earth::locate`] on the sphere or the ellipsoid.
+    /// [`Earth::locate`] on the sphere or the ellipsoid. Always inlined into it, as `locate`
+    /// into its callers (the work is in the calls made here): the two arms of `locate` then
+    /// merge field by field, not through memory, and a caller that does not use the flat
+    /// Earth's latitude and longitude does not compute them.
+    #[inline(always)]
     fn locate_round(&self, t_s: f64, r_i: Vec3) -> Local {
         let (lat_rad, lon_rad, alt_m, r_ecef) = match self.model {
             EarthModel::Flat { .. } => unreachable!("locate_round on the flat Earth"),
@@ -323,6 +328,7 @@ impl Earth {
     /// Gravitational acceleration in inertial axes at `r_i` (whose [`Local`] is `local`), m/s².
     /// Round Earth: gravitation only (no centrifugal term: the frame is inertial). Flat Earth:
     /// the [`FlatGravity`] value at the local altitude, along local down.
+    #[inline]
     #[must_use]
     pub fn gravity_i(&self, local: &Local, r_i: Vec3) -> Vec3 {
         match self.model {

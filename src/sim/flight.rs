@@ -68,6 +68,9 @@ pub struct Obs {
     /// Velocity relative to the air in body axes, m/s (6-DOF): the incidence angles derive
     /// from it ([`Obs::incidence_rad`]) where they are output, not in every evaluation.
     pub vel_air_body_mps: Option<Vec3>,
+    /// The total angle of attack of `vel_air_body_mps` when the aerodynamic model computed it
+    /// ([`crate::aero::Loads::total_alpha_rad`]), which [`Obs::total_alpha_rad`] then takes.
+    pub total_alpha_known_rad: Option<f64>,
 }
 
 impl Obs {
@@ -78,10 +81,12 @@ impl Obs {
         self.vel_air_body_mps.map(crate::aero::angles)
     }
 
-    /// Total angle of attack, rad (6-DOF), the last value of [`Obs::incidence_rad`].
+    /// Total angle of attack, rad (6-DOF), the last value of [`Obs::incidence_rad`] (the
+    /// aerodynamic model's value when it reported one: the same number).
     #[must_use]
     pub fn total_alpha_rad(&self) -> Option<f64> {
-        self.vel_air_body_mps.map(crate::aero::total_alpha_rad)
+        self.vel_air_body_mps
+            .map(|v| self.total_alpha_known_rad.unwrap_or_else(|| crate::aero::total_alpha_rad(v)))
     }
 }
 
@@ -190,6 +195,7 @@ pub fn rail_constrained(earth: &Earth, r_i: Vec3, v_i: Vec3, a_i: Vec3, u_i: Vec
 
 /// The rail direction in inertial axes at a state located at `local` (the launch direction
 /// in the local NED axes, which on a rail of a few metres are the launch point's).
+#[inline]
 #[must_use]
 pub fn rail_dir_i(inp: &RunInputs, local: &Local) -> Vec3 {
     mul_t_vec(&local.c_ned_i, inp.launch.dir_ned)
@@ -427,12 +433,18 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
                 ),
             });
         }
-        // The next breakpoint bounds the step.
+        // The next breakpoint bounds the step (an absent one is infinite, which never does).
         let mut t_stop = inp.max_time_s;
-        let breakpoints =
-            [burnout_s.filter(|_| f.phase.burning), inp.termination.time_s].into_iter().flatten();
-        let sample = computer.as_ref().map(FlightComputer::next_time_s);
-        for bp in breakpoints.chain(gust_start).chain(sample) {
+        let absent = f64::INFINITY;
+        let breakpoints = [
+            burnout_s.filter(|_| f.phase.burning).unwrap_or(absent),
+            inp.termination.time_s.unwrap_or(absent),
+            gust_start[0],
+            gust_start[1],
+            gust_start[2],
+            computer.as_ref().map_or(absent, FlightComputer::next_time_s),
+        ];
+        for bp in breakpoints {
             if bp > t && bp < t_stop {
                 t_stop = bp;
             }
@@ -445,10 +457,8 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
                 .map_err(ode_failure)?
         };
         f.steps += 1;
+        // The stepper returns finite end states and derivatives only.
         let (t1, y1, f1) = (span.t1, span.y1, span.f1);
-        if y1.iter().any(|v| !v.is_finite()) {
-            return Err(SimFailure { message: format!("non-finite state at t = {t1} s") });
-        }
 
         // Rail exit restarts the integration from the exact exit point with free-flight forces.
         let k1 = kin(earth, t1, &y1);
@@ -508,14 +518,15 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
         f.update(t1, &y1, &k1, &obs1);
         f.track_qbar(&span, prev_span.as_ref(), t1, obs1.qbar_pa);
         (t, y, f0, k0) = (t1, y1, f1, k1);
-        prev_span = Some(span);
+        // The dynamic-pressure peak is refined on this span or the previous one, once: after
+        // it, no span need be kept (a copy of one every step saved).
+        prev_span = if f.qbar_peak_found { None } else { Some(span) };
         if gust_started {
             f0 = f.model.eval(inp, &f.phase, t, &y).0;
         }
 
         if inp.termination.time_s == Some(t) {
-            let last = prev_span.take().expect("a step was taken");
-            return Ok(finish(f, (EndEvent::Time, t, &y), &last));
+            return Ok(finish(f, (EndEvent::Time, t, &y), &span));
         }
         let mut restart = false;
         for (origin, start) in f.phase.gust_origin_m.iter_mut().zip(gust_start) {

@@ -282,6 +282,16 @@ fn all_finite<const N: usize>(v: &[f64; N]) -> bool {
     v.iter().fold(true, |ok, x| ok & x.is_finite())
 }
 
+/// `x.floor()` for `x >= 0` (or -0, NaN), without the library call `floor` is on baseline
+/// x86-64: below 2^52 the truncation of a non-negative value is its floor (and converts back
+/// exactly); from 2^52 on, and for infinity and NaN, floor(x) = x. (-0 gives +0 where floor
+/// gives -0: equal, and the same after any addition of a non-zero value.)
+#[inline]
+fn floor_nonnegative(x: f64) -> f64 {
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
+    if x < TWO_52 { (x as u64) as f64 } else { x }
+}
+
 /// Smallest step the error control may ask for at time `t_s`, s.
 fn h_min_s(t_s: f64) -> f64 {
     1e-12 * t_s.abs().max(1.0)
@@ -414,12 +424,16 @@ impl<const N: usize> Stepper<N> {
         project: impl Fn(&mut [f64; N]),
     ) -> Result<(Span<N>, A), OdeError> {
         assert!(t_stop > t, "step needs t_stop > t (t = {t}, t_stop = {t_stop})");
-        if !all_finite(y) || !all_finite(f0) {
-            return Err(OdeError::NonFinite { t_s: t });
-        }
         match self.method {
+            // RK4 checks its first stage state y + h/2 f0 before any evaluation, which is not
+            // finite when y or f0 is not (h > 0): the same error at no extra cost.
             Method::Rk4 { .. } => self.step_rk4(f, t, y, f0, t_stop, &project),
-            Method::Dopri5 { .. } => self.step_dopri5(f, t, y, f0, t_stop, &project),
+            Method::Dopri5 { .. } => {
+                if !all_finite(y) || !all_finite(f0) {
+                    return Err(OdeError::NonFinite { t_s: t });
+                }
+                self.step_dopri5(f, t, y, f0, t_stop, &project)
+            }
         }
     }
 
@@ -436,8 +450,8 @@ impl<const N: usize> Stepper<N> {
         // Next grid point strictly after t (a t within 1e-12 relative below a grid point counts
         // as on it).
         let x = t / dt_s;
-        let x = if x >= 0.0 { x * (1.0 + 1e-12) } else { x * (1.0 - 1e-12) };
-        let mut t1 = (x.floor() + 1.0) * dt_s;
+        let x = if x >= 0.0 { floor_nonnegative(x * (1.0 + 1e-12)) } else { (x * (1.0 - 1e-12)).floor() };
+        let mut t1 = (x + 1.0) * dt_s;
         if t1 <= t {
             t1 = t + dt_s;
         }

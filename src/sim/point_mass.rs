@@ -84,6 +84,7 @@ impl Dynamics<N> for PointMass {
             accel_mps2: norm(sub(a, g)),
             thrust_n,
             vel_air_body_mps: None,
+            total_alpha_known_rad: None,
         };
         ([y[3], y[4], y[5], a[0], a[1], a[2], airspeed], obs)
     }

@@ -40,7 +40,7 @@
 //! ([`super::flight::rail_constrained`]).
 
 use super::flight::{Dynamics, Obs, Phase, air_motion, kin, rail_constrained, rail_dir_i, rotate_to_ned};
-use super::{MassProperties, RunInputs, SimFailure};
+use super::{MassProperties, RunInputs, SimFailure, Vehicle};
 use crate::aero::{AirData, flow};
 use crate::earth::Local;
 use crate::math::{
@@ -53,17 +53,41 @@ use crate::wind::realisation::axes_sin_cos;
 pub const N: usize = 14;
 
 /// The rigid-body model of one run.
+///
+/// The mass properties, the masses and the motor are taken from the run's inputs when the
+/// model is built (`new`): the mass state after burnout (or without a motor) is resolved
+/// there once, as the derivative evaluations after burnout would otherwise recompute it in
+/// every stage.
 pub struct RigidBody {
     turbulence: Option<Realisation>,
     props: MassProperties,
     /// Inverses of the full and empty inertia tensors (None if singular).
     inv_full: Option<Mat3>,
     inv_empty: Option<Mat3>,
+    /// I_empty - I_full, whose product with the burn rate is dI/dt.
+    inertia_change: Mat3,
+    /// The mass state while the motor is not burning: after burnout (burned fraction
+    /// `burned_fraction(inf)`), or throughout without a motor (fraction 0).
+    coast: MassState,
     /// The run's Earth is flat (inertial axes = NED axes).
     flat_earth: bool,
     /// A fixed turbulence sample (u, v, w m/s; p, q, r rad/s in the turbulence axes) applied
     /// exactly as a realisation's sample is: the gust inputs of the linear models.
     pub(crate) gust_override: Option<[f64; 6]>,
+}
+
+/// Mass, CG and inertia at one burned fraction, with what the derivative derives from them.
+#[derive(Debug, Clone, Copy)]
+struct MassState {
+    mass_kg: f64,
+    /// 1 / mass_kg.
+    inv_mass: f64,
+    cg_m: Vec3,
+    /// Moment reference point minus CG: the arm of the aerodynamic force.
+    aero_arm_m: Vec3,
+    inertia_kgm2: Mat3,
+    /// Inverse of `inertia_kgm2` (None if singular).
+    inv_inertia_kgm2: Option<Mat3>,
 }
 
 impl RigidBody {
@@ -73,14 +97,48 @@ impl RigidBody {
             message: "the rigid-body model needs vehicle.mass_properties".into(),
         })?;
         let (inv_full, inv_empty) = (inverse(&props.inertia_full_kgm2), inverse(&props.inertia_empty_kgm2));
+        let veh = &inp.vehicle;
+        let coast_frac = if veh.motor.is_some() { veh.burned_fraction(f64::INFINITY) } else { 0.0 };
+        let coast = MassState::at(veh, &props, (inv_full, inv_empty), coast_frac);
         Ok(RigidBody {
             turbulence,
+            inertia_change: sub_m(&props.inertia_empty_kgm2, &props.inertia_full_kgm2),
+            coast,
             props,
             inv_full,
             inv_empty,
             flat_earth: inp.earth.is_flat(),
             gust_override: None,
         })
+    }
+}
+
+impl MassState {
+    /// The state at burned fraction `frac` (linear between full and empty); `inv_full_empty`
+    /// are the inverses of the full and empty tensors, taken as they are at the fractions 0
+    /// and 1.
+    fn at(
+        veh: &Vehicle,
+        p: &MassProperties,
+        inv_full_empty: (Option<Mat3>, Option<Mat3>),
+        frac: f64,
+    ) -> Self {
+        let mass_kg = veh.dry_mass_kg + veh.propellant_mass_kg * (1.0 - frac);
+        let cg_m = lerp3(p.cg_full_m, p.cg_empty_m, frac);
+        let inertia_kgm2 = lerp_m(&p.inertia_full_kgm2, &p.inertia_empty_kgm2, frac);
+        let inv_inertia_kgm2 = match frac {
+            0.0 => inv_full_empty.0,
+            1.0 => inv_full_empty.1,
+            _ => inverse(&inertia_kgm2),
+        };
+        MassState {
+            mass_kg,
+            inv_mass: 1.0 / mass_kg,
+            cg_m,
+            aero_arm_m: sub(p.moment_reference_m, cg_m),
+            inertia_kgm2,
+            inv_inertia_kgm2,
+        }
     }
 }
 
@@ -127,7 +185,7 @@ impl Dynamics<N> for RigidBody {
         let q = [y[6], y[7], y[8], y[9]];
         let w = [y[10], y[11], y[12]];
         let k = kin(&inp.earth, t, y);
-        let air = inp.atmosphere.at(k.local.alt_m);
+        let (rho_kgpm3, speed_of_sound_mps) = inp.atmosphere.density_and_speed_of_sound(k.local.alt_m);
         let (mut wind_ned, mut gust_rates_ned) =
             air_motion(inp, self.turbulence.as_mut(), phase, t, &k, y[13]);
         if let Some(g) = self.gust_override {
@@ -150,55 +208,47 @@ impl Dynamics<N> for RigidBody {
         let air_data = AirData {
             vel_air_body_mps: v_air_b,
             rate_air_body_radps: rate_air_b,
-            rho_kgpm3: air.density_kgpm3,
-            speed_of_sound_mps: air.speed_of_sound_mps,
+            rho_kgpm3,
+            speed_of_sound_mps,
         };
         let flow = flow(&air_data);
         let veh = &inp.vehicle;
         let controls = phase.controls.map_or_else(|| veh.aero.controls_at(t), |c| c.at(t));
         let loads = veh.aero.loads(&air_data, &flow, &controls);
 
-        // Mass properties at the burned fraction.
-        let (frac, frac_rate, thrust_n) = match (&veh.motor, phase.burning) {
-            (Some(m), true) => (m.impulse_fraction(t), m.impulse_fraction_rate(t), m.thrust_at(t)),
-            (Some(_), false) => (veh.burned_fraction(f64::INFINITY), 0.0, 0.0),
-            (None, _) => (0.0, 0.0, 0.0),
+        // Mass properties at the burned fraction: interpolated while burning, else resolved
+        // when the model was built.
+        let burning;
+        let (m, frac_rate, thrust_n) = match (&veh.motor, phase.burning) {
+            (Some(motor), true) => {
+                let frac = motor.impulse_fraction(t);
+                burning = MassState::at(veh, &self.props, (self.inv_full, self.inv_empty), frac);
+                (&burning, motor.impulse_fraction_rate(t), motor.thrust_at(t))
+            }
+            _ => (&self.coast, 0.0, 0.0),
         };
-        let mass_kg = veh.dry_mass_kg + veh.propellant_mass_kg * (1.0 - frac);
-        let p = &self.props;
-        let cg = lerp3(p.cg_full_m, p.cg_empty_m, frac);
-        let inertia = lerp_m(&p.inertia_full_kgm2, &p.inertia_empty_kgm2, frac);
+        let mass_kg = m.mass_kg;
 
         let mut f_b = loads.force_body_n;
-        let mut m_cg = add(loads.moment_body_nm, cross(sub(p.moment_reference_m, cg), loads.force_body_n));
-        if let Some(m) = veh.motor.as_ref().filter(|_| thrust_n != 0.0) {
-            let t_b = scale(m.dir_body, thrust_n);
+        let mut m_cg = add(loads.moment_body_nm, cross(m.aero_arm_m, loads.force_body_n));
+        if let Some(motor) = veh.motor.as_ref().filter(|_| thrust_n != 0.0) {
+            let t_b = scale(motor.dir_body, thrust_n);
             f_b = add(f_b, t_b);
-            m_cg = add(m_cg, cross(sub(m.position_body_m, cg), t_b));
+            m_cg = add(m_cg, cross(sub(motor.position_body_m, m.cg_m), t_b));
         }
         let g = inp.earth.gravity_i(&k.local, r);
-        let mut a = add(scale(mul_t_vec(&c_b_i, f_b), 1.0 / mass_kg), g);
+        let mut a = add(scale(mul_t_vec(&c_b_i, f_b), m.inv_mass), g);
         let w_dot = if phase.on_rail {
             a = rail_constrained(&inp.earth, r, v, a, rail_dir_i(inp, &k.local));
             [0.0; 3]
         } else {
-            let iw = mul_vec(&inertia, w);
+            let iw = mul_vec(&m.inertia_kgm2, w);
             let mut rhs = sub(m_cg, cross(w, iw));
             if frac_rate != 0.0 {
-                let d = sub_m(&p.inertia_empty_kgm2, &p.inertia_full_kgm2);
-                let i_dot: Mat3 = std::array::from_fn(|i| scale(d[i], frac_rate));
+                let i_dot: Mat3 = std::array::from_fn(|i| scale(self.inertia_change[i], frac_rate));
                 rhs = sub(rhs, mul_vec(&i_dot, w));
             }
-            let interpolated;
-            let inv = match frac {
-                0.0 => self.inv_full.as_ref(),
-                1.0 => self.inv_empty.as_ref(),
-                _ => {
-                    interpolated = inverse(&inertia);
-                    interpolated.as_ref()
-                }
-            };
-            inv.map_or([f64::NAN; 3], |inv| mul_vec(inv, rhs))
+            m.inv_inertia_kgm2.as_ref().map_or([f64::NAN; 3], |inv| mul_vec(inv, rhs))
         };
         let q_dot = quat::derivative(&q, w);
         let obs = Obs {
@@ -209,6 +259,7 @@ impl Dynamics<N> for RigidBody {
             accel_mps2: norm(sub(a, g)),
             thrust_n: thrust_n + loads.thrust_n,
             vel_air_body_mps: Some(v_air_b),
+            total_alpha_known_rad: loads.total_alpha_rad,
         };
         let d = [
             v[0],

@@ -117,7 +117,10 @@ impl WindField {
     }
 
     /// The steady part (mean wind and downburst), NED m/s, at a position north and east of the
-    /// launch point, `agl_m` above ground and `alt_m` above mean sea level.
+    /// launch point, `agl_m` above ground and `alt_m` above mean sea level. (Always inlined,
+    /// as [`MeanWind::vel_ned_mps`]: still air and the analytic profiles are then a few
+    /// operations in the derivative evaluation instead of two calls.)
+    #[inline(always)]
     #[must_use]
     pub fn steady_ned_mps(&self, pos_n_m: f64, pos_e_m: f64, agl_m: f64, alt_m: f64) -> [f64; 3] {
         let mut w = self.mean.vel_ned_mps(agl_m, alt_m);
@@ -167,6 +170,7 @@ fn along(dir: &[f64; 3], w: f64) -> [f64; 3] {
 impl MeanWind {
     /// Wind velocity (NED, m/s) at height `agl_m` above ground level, `alt_m` above mean sea
     /// level.
+    #[inline(always)]
     #[must_use]
     pub fn vel_ned_mps(&self, agl_m: f64, alt_m: f64) -> [f64; 3] {
         match self {
