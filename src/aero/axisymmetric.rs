@@ -266,8 +266,7 @@ impl Axisymmetric {
         let [d1, d2, d3, d4] = controls.0;
 
         let crossflow = (v * v + w * w).sqrt();
-        let total_alpha_rad = crossflow.atan2(u);
-        let ratio = if crossflow > 0.0 { total_alpha_rad / crossflow } else { 0.0 };
+        let (total_alpha_rad, ratio) = super::total_alpha_and_ratio(u, crossflow);
         let (eta_y, eta_z) = (ratio * v, ratio * w);
         let k = rate_factor(self.ref_length_m, speed, self.min_airspeed_mps);
         let (pitch, yaw) = (d3 - d1, d4 - d2);

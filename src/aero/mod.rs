@@ -144,7 +144,33 @@ pub fn alpha_beta(vel_air_body_mps: Vec3) -> (f64, f64) {
 /// non-zero magnitude (see [`angles`] for the zero airspeed).
 #[inline]
 fn total_alpha([u, v, w]: Vec3) -> f64 {
-    (v * v + w * w).sqrt().atan2(u)
+    total_alpha_and_ratio(u, (v * v + w * w).sqrt()).0
+}
+
+/// Terms of the series of atan(t) / t in [`total_alpha_and_ratio`]: for t ≤ 1/16 the first
+/// omitted one, t¹⁸ / 19, is below 1e-22.
+const ATAN_SERIES_TERMS: usize = 9;
+
+/// The total angle of attack α_t = atan2(c, u) of the axial velocity `u` and the crossflow
+/// `c` = √(v² + w²) ≥ 0, and α_t / c (0 when c = 0; the factor that turns v and w into the
+/// components of α_t). While 0 < c ≤ u / 16 (α_t below 3.58°, where a stable projectile
+/// spends nearly all its flight) both come from the series atan(t) / t = Σₖ (−t²)ᵏ / (2k + 1),
+/// t = c / u, within an ulp of atan2 and without its cost; otherwise from atan2.
+#[inline]
+#[must_use]
+pub fn total_alpha_and_ratio(u: f64, c: f64) -> (f64, f64) {
+    if c > 0.0 && c <= 0.0625 * u {
+        let t = c / u;
+        let t2 = t * t;
+        let mut s = 1.0 / (2 * ATAN_SERIES_TERMS - 1) as f64;
+        for k in (0..ATAN_SERIES_TERMS - 1).rev() {
+            s = 1.0 / (2 * k + 1) as f64 - t2 * s;
+        }
+        (t * s, s / u)
+    } else {
+        let a = c.atan2(u);
+        (a, if c > 0.0 { a / c } else { 0.0 })
+    }
 }
 
 /// Total angle of attack (rad, as in [`Incidence`]) alone: one `atan2` instead of the three
@@ -316,6 +342,26 @@ fn rate_factor(length_m: f64, airspeed_mps: f64, min_airspeed_mps: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn total_alpha_series_is_atan2_to_an_ulp() {
+        // Across the series' range (up to c = u / 16) and beyond it, against atan2.
+        for u in [1e-3, 0.7, 30.0, 1200.0, -5.0_f64] {
+            for k in 0..=2000 {
+                let c = u.abs() * 0.1 * f64::from(k) / 2000.0;
+                let (a, ratio) = total_alpha_and_ratio(u, c);
+                let want = c.atan2(u);
+                assert!((a - want).abs() <= 1.5 * f64::EPSILON * want, "u {u} c {c}: {a} vs {want}");
+                let want_ratio = if c > 0.0 { want / c } else { 0.0 };
+                assert!(
+                    (ratio - want_ratio).abs() <= 3.0 * f64::EPSILON * want_ratio,
+                    "u {u} c {c}: {ratio}"
+                );
+            }
+        }
+        assert_eq!(total_alpha_and_ratio(10.0, 0.0), (0.0, 0.0));
+        assert_eq!(total_alpha_and_ratio(0.0, 0.0), (0.0, 0.0));
+    }
 
     fn air(vel: Vec3) -> AirData {
         AirData {

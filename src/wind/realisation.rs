@@ -51,6 +51,9 @@ pub struct Realisation {
     first_k: u64,
     samples: VecDeque<TurbulenceSample>,
     capacity: usize,
+    /// The last query's time and answer, valid until the grid advances (the second and third
+    /// RK4 stages ask at the same time).
+    last: Option<(f64, TurbulenceSample)>,
 }
 
 impl Realisation {
@@ -66,13 +69,21 @@ impl Realisation {
             .map(|name| crate::rng::stream(seed, run_index, name));
         let generator = Turbulence::new(config.form, config.span_m, config.grid_dt_s, rngs)?;
         let capacity = (lookback_s / config.grid_dt_s).ceil() as usize + 4;
-        Ok(Realisation { config: *config, generator, first_k: 0, samples: VecDeque::new(), capacity })
+        Ok(Realisation {
+            config: *config,
+            generator,
+            first_k: 0,
+            samples: VecDeque::new(),
+            capacity,
+            last: None,
+        })
     }
 
     fn step(&mut self, airspeed_mps: f64, agl_m: f64) {
         let c = &self.config;
         let params = milspec(c.form, c.w20_mps, c.exceedance, agl_m.max(0.0));
         let s = self.generator.step(airspeed_mps, &params);
+        self.last = None;
         self.samples.push_back(s);
         if self.samples.len() > self.capacity {
             self.samples.pop_front();
@@ -84,6 +95,18 @@ impl Realisation {
     /// airspeed relative to the mean wind `airspeed_mps` and the height above ground `agl_m`.
     #[inline]
     pub fn at(&mut self, t_s: f64, airspeed_mps: f64, agl_m: f64) -> TurbulenceSample {
+        match self.last {
+            Some((t, sample)) if t == t_s => sample,
+            _ => {
+                let sample = self.interpolate(t_s, airspeed_mps, agl_m);
+                self.last = Some((t_s, sample));
+                sample
+            }
+        }
+    }
+
+    /// [`at`](Self::at) without the memo of the last query.
+    fn interpolate(&mut self, t_s: f64, airspeed_mps: f64, agl_m: f64) -> TurbulenceSample {
         let mut x = (t_s / self.config.grid_dt_s).max(0.0);
         // A time on the grid (up to rounding) takes the grid sample itself. (x ≥ 0, so the
         // casts truncate: x + 0.5 to the nearest grid index, x to its floor; no library calls.)
