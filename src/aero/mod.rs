@@ -278,6 +278,25 @@ impl Aero {
         }
     }
 
+    /// The controls of a schedule whose every channel is fixed (all zero for [`Aero::None`]):
+    /// what [`Aero::controls_at`] returns at any time; None if a channel is scheduled in time.
+    #[must_use]
+    pub fn fixed_controls(&self) -> Option<Controls> {
+        let schedule = match self {
+            Self::None => return Some(Controls::default()),
+            Self::Axisymmetric(m) => &m.controls,
+            Self::Aircraft(m) => &m.controls,
+        };
+        let mut c = [0.0; 4];
+        for (c, channel) in c.iter_mut().zip(&schedule.0) {
+            match channel {
+                ControlChannel::Fixed(v) => *c = *v,
+                ControlChannel::Schedule(_) => return None,
+            }
+        }
+        Some(Controls(c))
+    }
+
     /// Whether this is the aircraft model (elevator and throttle: trimmable).
     #[must_use]
     pub fn is_aircraft(&self) -> bool {

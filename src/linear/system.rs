@@ -208,7 +208,14 @@ impl System {
         Ok(System {
             inp: inp.clone(),
             model,
-            phase: Phase { on_rail: false, burning, gust_origin_m: [f64::NAN; 3], controls: None },
+            // No fixed controls: `eval` replaces the schedule between evaluations.
+            phase: Phase {
+                on_rail: false,
+                burning,
+                gust_origin_m: [f64::NAN; 3],
+                controls: None,
+                fixed_controls: None,
+            },
             t_s,
             alt0_m: inp.earth.origin().2,
             air_distance_m,

@@ -30,6 +30,7 @@
 use super::control::{ControlSegment, FlightComputer, Sensed};
 use super::ode::{OdeError, Span, Stepper};
 use super::{EndEvent, RunInputs, RunOutput, SimFailure, Summary, TrajectoryPoint};
+use crate::aero::Controls;
 use crate::earth::{Earth, Local};
 use crate::math::{Vec3, add, cross, dot, mul_t_vec, norm, scale, sub};
 use crate::wind::flight_path_axes;
@@ -48,6 +49,10 @@ pub struct Phase {
     /// Control positions of the flight computer over the current sample interval (None: the
     /// vehicle's schedule).
     pub controls: Option<ControlSegment>,
+    /// The vehicle's schedule when every channel of it is fixed ([`crate::aero::Aero::fixed_controls`]),
+    /// resolved once by the driver, so that the evaluations need not dispatch on it; None: the
+    /// schedule is evaluated at each time. Taken only where `controls` is None.
+    pub fixed_controls: Option<Controls>,
 }
 
 /// Air-relative quantities a model reports with each derivative evaluation.
@@ -381,6 +386,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
             if at_start { 0.0 } else { f64::NAN }
         }),
         controls: None,
+        fixed_controls: inp.vehicle.aero.fixed_controls(),
     };
     let mut f = Flight {
         inp,
@@ -449,19 +455,18 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
                 t_stop = bp;
             }
         }
-        let phase = f.phase;
         let (span, obs1) = {
-            let model = &mut f.model;
+            let (model, phase) = (&mut f.model, &f.phase);
             stepper
-                .step(&mut |tt, yy| model.eval(inp, &phase, tt, yy), t, &y, &f0, t_stop, M::project)
+                .step(&mut |tt, yy| model.eval(inp, phase, tt, yy), t, &y, &f0, t_stop, M::project)
                 .map_err(ode_failure)?
         };
         f.steps += 1;
         // The stepper returns finite end states and derivatives only.
-        let (t1, y1, f1) = (span.t1, span.y1, span.f1);
+        let t1 = span.t1;
 
         // Rail exit restarts the integration from the exact exit point with free-flight forces.
-        let k1 = kin(earth, t1, &y1);
+        let k1 = kin(earth, t1, &span.y1);
         if f.phase.on_rail && dot(k1.local.pos_ned0_m, l.dir_ned) - l.rail_length_m >= 0.0 {
             let te = span.locate(rail_s);
             let mut ye = span.state_at(te);
@@ -515,9 +520,9 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
         }
 
         f.sample(&span, t1);
-        f.update(t1, &y1, &k1, &obs1);
+        f.update(t1, &span.y1, &k1, &obs1);
         f.track_qbar(&span, prev_span.as_ref(), t1, obs1.qbar_pa);
-        (t, y, f0, k0) = (t1, y1, f1, k1);
+        (t, y, f0, k0) = (t1, span.y1, span.f1, k1);
         // The dynamic-pressure peak is refined on this span or the previous one, once: after
         // it, no span need be kept (a copy of one every step saved).
         prev_span = if f.qbar_peak_found { None } else { Some(span) };

@@ -213,7 +213,11 @@ impl Dynamics<N> for RigidBody {
         };
         let flow = flow(&air_data);
         let veh = &inp.vehicle;
-        let controls = phase.controls.map_or_else(|| veh.aero.controls_at(t), |c| c.at(t));
+        let controls = match (&phase.controls, &phase.fixed_controls) {
+            (Some(c), _) => c.at(t),
+            (None, Some(c)) => *c,
+            (None, None) => veh.aero.controls_at(t),
+        };
         let loads = veh.aero.loads(&air_data, &flow, &controls);
 
         // Mass properties at the burned fraction: interpolated while burning, else resolved

@@ -260,7 +260,13 @@ impl Problem<'_> {
         Self::apply(&mut self.trial, self.target, v)?;
         let mut model = RigidBody::new(&self.trial, None).map_err(|e| TrimError(e.message))?;
         let y = model.initial_state(&self.trial);
-        let phase = Phase { on_rail: false, burning: false, gust_origin_m: [f64::NAN; 3], controls: None };
+        let phase = Phase {
+            on_rail: false,
+            burning: false,
+            gust_origin_m: [f64::NAN; 3],
+            controls: None,
+            fixed_controls: None,
+        };
         let (d, _) = model.eval(&self.trial, &phase, 0.0, &y);
         let c_b_i: Mat3 = quat::dcm(&[y[6], y[7], y[8], y[9]]);
         let c_b_ned = quat::dcm(&quat::from_euler321(
