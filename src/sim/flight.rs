@@ -299,8 +299,17 @@ impl<M: Dynamics<N>, const N: usize> Flight<'_, M, N> {
         }
     }
 
-    /// Samples the dense output of `span` at grid times in (span.t0, t_end].
+    /// Samples the dense output of `span` at grid times in (span.t0, t_end] (inline: without
+    /// a time history this is one test per step, not a call).
+    #[inline]
     fn sample(&mut self, span: &Span<N>, t_end: f64) {
+        if self.samples.is_some() {
+            self.sample_points(span, t_end);
+        }
+    }
+
+    /// [`Flight::sample`] with a time history.
+    fn sample_points(&mut self, span: &Span<N>, t_end: f64) {
         let Some((every_s, mut next_k, mut points)) = self.samples.take() else { return };
         loop {
             let ts = next_k as f64 * every_s;
@@ -318,11 +327,15 @@ impl<M: Dynamics<N>, const N: usize> Flight<'_, M, N> {
     }
 
     /// Tracks the dynamic pressure at step ends and, at its first interior maximum, refines
-    /// the maximum with a parabola through the last three step-end values.
+    /// the maximum with a parabola through the last three step-end values. Once the peak is
+    /// found nothing more is tracked (the history serves the peak only).
     fn track_qbar(&mut self, span: &Span<N>, prev: Option<&Span<N>>, t1: f64, q1: f64) {
+        if self.qbar_peak_found {
+            return;
+        }
         let [(ta, qa), (tb, qb)] = self.qbar_hist;
         self.qbar_hist = [(tb, qb), (t1, q1)];
-        if self.qbar_peak_found || !(qb > qa && qb >= q1) || !ta.is_finite() {
+        if !(qb > qa && qb >= q1 && ta.is_finite()) {
             return;
         }
         self.qbar_peak_found = true;
@@ -378,6 +391,10 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
     let l = &inp.launch;
     let burnout_s = inp.vehicle.motor.as_ref().map(|m| m.burn_time_s());
     let gust_start = inp.wind.gusts.map(|g| g.map_or(f64::INFINITY, |g| g.start_s));
+    // Whether any gust starts at an altitude or at a time (else the per-step tests for the
+    // starts are skipped: none could succeed).
+    let altitude_gusts = inp.wind.gust_start_alt_m.iter().any(Option::is_some);
+    let timed_gusts = gust_start.iter().any(|s| s.is_finite());
     let phase = Phase {
         on_rail: l.rail_length_m > 0.0,
         burning: burnout_s.is_some_and(|b| b > 0.0),
@@ -485,7 +502,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
         // Gusts triggered by altitude start at the located crossing; the gust is zero there
         // with zero slope, so the step need not be repeated.
         let mut gust_started = false;
-        for (i, alt) in inp.wind.gust_start_alt_m.iter().enumerate() {
+        for (i, alt) in inp.wind.gust_start_alt_m.iter().enumerate().filter(|_| altitude_gusts) {
             if let Some(a) = alt.filter(|_| f.phase.gust_origin_m[i].is_nan()) {
                 let (g0, g1) = (k0.local.alt_m - a, k1.local.alt_m - a);
                 if g0 != 0.0 && (g1 == 0.0 || g0.signum() != g1.signum()) {
@@ -534,7 +551,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
             return Ok(finish(f, (EndEvent::Time, t, &y), &span));
         }
         let mut restart = false;
-        for (origin, start) in f.phase.gust_origin_m.iter_mut().zip(gust_start) {
+        for (origin, start) in f.phase.gust_origin_m.iter_mut().zip(gust_start).filter(|_| timed_gusts) {
             if start == t {
                 *origin = y[N - 1];
                 restart = true;
