@@ -30,6 +30,7 @@
 use super::control::{ControlSegment, FlightComputer, Sensed};
 use super::ode::{OdeError, Span, Stepper};
 use super::{EndEvent, RunInputs, RunOutput, SimFailure, Summary, TrajectoryPoint};
+use crate::aero::Controls;
 use crate::earth::{Earth, Local};
 use crate::math::{Vec3, add, cross, dot, mul_t_vec, norm, scale, sub};
 use crate::wind::flight_path_axes;
@@ -48,6 +49,10 @@ pub struct Phase {
     /// Control positions of the flight computer over the current sample interval (None: the
     /// vehicle's schedule).
     pub controls: Option<ControlSegment>,
+    /// The vehicle's schedule when every channel of it is fixed ([`crate::aero::Aero::fixed_controls`]),
+    /// resolved once by the driver, so that the evaluations need not dispatch on it; None: the
+    /// schedule is evaluated at each time. Taken only where `controls` is None.
+    pub fixed_controls: Option<Controls>,
 }
 
 /// Air-relative quantities a model reports with each derivative evaluation.
@@ -294,8 +299,17 @@ impl<M: Dynamics<N>, const N: usize> Flight<'_, M, N> {
         }
     }
 
-    /// Samples the dense output of `span` at grid times in (span.t0, t_end].
+    /// Samples the dense output of `span` at grid times in (span.t0, t_end] (inline: without
+    /// a time history this is one test per step, not a call).
+    #[inline]
     fn sample(&mut self, span: &Span<N>, t_end: f64) {
+        if self.samples.is_some() {
+            self.sample_points(span, t_end);
+        }
+    }
+
+    /// [`Flight::sample`] with a time history.
+    fn sample_points(&mut self, span: &Span<N>, t_end: f64) {
         let Some((every_s, mut next_k, mut points)) = self.samples.take() else { return };
         loop {
             let ts = next_k as f64 * every_s;
@@ -313,11 +327,15 @@ impl<M: Dynamics<N>, const N: usize> Flight<'_, M, N> {
     }
 
     /// Tracks the dynamic pressure at step ends and, at its first interior maximum, refines
-    /// the maximum with a parabola through the last three step-end values.
+    /// the maximum with a parabola through the last three step-end values. Once the peak is
+    /// found nothing more is tracked (the history serves the peak only).
     fn track_qbar(&mut self, span: &Span<N>, prev: Option<&Span<N>>, t1: f64, q1: f64) {
+        if self.qbar_peak_found {
+            return;
+        }
         let [(ta, qa), (tb, qb)] = self.qbar_hist;
         self.qbar_hist = [(tb, qb), (t1, q1)];
-        if self.qbar_peak_found || !(qb > qa && qb >= q1) || !ta.is_finite() {
+        if !(qb > qa && qb >= q1 && ta.is_finite()) {
             return;
         }
         self.qbar_peak_found = true;
@@ -373,6 +391,10 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
     let l = &inp.launch;
     let burnout_s = inp.vehicle.motor.as_ref().map(|m| m.burn_time_s());
     let gust_start = inp.wind.gusts.map(|g| g.map_or(f64::INFINITY, |g| g.start_s));
+    // Whether any gust starts at an altitude or at a time (else the per-step tests for the
+    // starts are skipped: none could succeed).
+    let altitude_gusts = inp.wind.gust_start_alt_m.iter().any(Option::is_some);
+    let timed_gusts = gust_start.iter().any(|s| s.is_finite());
     let phase = Phase {
         on_rail: l.rail_length_m > 0.0,
         burning: burnout_s.is_some_and(|b| b > 0.0),
@@ -381,6 +403,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
             if at_start { 0.0 } else { f64::NAN }
         }),
         controls: None,
+        fixed_controls: inp.vehicle.aero.fixed_controls(),
     };
     let mut f = Flight {
         inp,
@@ -449,19 +472,18 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
                 t_stop = bp;
             }
         }
-        let phase = f.phase;
         let (span, obs1) = {
-            let model = &mut f.model;
+            let (model, phase) = (&mut f.model, &f.phase);
             stepper
-                .step(&mut |tt, yy| model.eval(inp, &phase, tt, yy), t, &y, &f0, t_stop, M::project)
+                .step(&mut |tt, yy| model.eval(inp, phase, tt, yy), t, &y, &f0, t_stop, M::project)
                 .map_err(ode_failure)?
         };
         f.steps += 1;
         // The stepper returns finite end states and derivatives only.
-        let (t1, y1, f1) = (span.t1, span.y1, span.f1);
+        let t1 = span.t1;
 
         // Rail exit restarts the integration from the exact exit point with free-flight forces.
-        let k1 = kin(earth, t1, &y1);
+        let k1 = kin(earth, t1, &span.y1);
         if f.phase.on_rail && dot(k1.local.pos_ned0_m, l.dir_ned) - l.rail_length_m >= 0.0 {
             let te = span.locate(rail_s);
             let mut ye = span.state_at(te);
@@ -480,7 +502,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
         // Gusts triggered by altitude start at the located crossing; the gust is zero there
         // with zero slope, so the step need not be repeated.
         let mut gust_started = false;
-        for (i, alt) in inp.wind.gust_start_alt_m.iter().enumerate() {
+        for (i, alt) in inp.wind.gust_start_alt_m.iter().enumerate().filter(|_| altitude_gusts) {
             if let Some(a) = alt.filter(|_| f.phase.gust_origin_m[i].is_nan()) {
                 let (g0, g1) = (k0.local.alt_m - a, k1.local.alt_m - a);
                 if g0 != 0.0 && (g1 == 0.0 || g0.signum() != g1.signum()) {
@@ -515,9 +537,9 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
         }
 
         f.sample(&span, t1);
-        f.update(t1, &y1, &k1, &obs1);
+        f.update(t1, &span.y1, &k1, &obs1);
         f.track_qbar(&span, prev_span.as_ref(), t1, obs1.qbar_pa);
-        (t, y, f0, k0) = (t1, y1, f1, k1);
+        (t, y, f0, k0) = (t1, span.y1, span.f1, k1);
         // The dynamic-pressure peak is refined on this span or the previous one, once: after
         // it, no span need be kept (a copy of one every step saved).
         prev_span = if f.qbar_peak_found { None } else { Some(span) };
@@ -529,7 +551,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
             return Ok(finish(f, (EndEvent::Time, t, &y), &span));
         }
         let mut restart = false;
-        for (origin, start) in f.phase.gust_origin_m.iter_mut().zip(gust_start) {
+        for (origin, start) in f.phase.gust_origin_m.iter_mut().zip(gust_start).filter(|_| timed_gusts) {
             if start == t {
                 *origin = y[N - 1];
                 restart = true;
