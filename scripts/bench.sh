@@ -5,6 +5,7 @@
 #   scripts/bench.sh            # everything (about 15 minutes on 2 cores; each throughput row is the median of 3)
 #   scripts/bench.sh memory     # only the memory series
 #   scripts/bench.sh throughput # only the throughput tables
+#   scripts/bench.sh step       # only the 6-DOF ns per RK4 step by wind scenario
 #
 # Needs GNU time (/usr/bin/time, Debian package `time`) for the memory series. Run it on an
 # otherwise idle machine: other load changes every figure.
@@ -24,6 +25,21 @@ if [ "$what" = all ] || [ "$what" = throughput ]; then
   echo
   echo "== 6-DOF: the 122 mm projectile dispersion campaign (1500 runs, RK4 at 500 Hz, Dryden turbulence in one third)"
   "$bin" bench campaigns/projectile_122mm_dispersion.yaml --repeat 3
+fi
+
+if [ "$what" = all ] || [ "$what" = step ]; then
+  # ns per RK4 step of the 6-DOF projectile by wind scenario, on one thread (issue 4's figure
+  # is the last one: power law with moderate Dryden turbulence and the angular gusts).
+  echo
+  echo "== 6-DOF step cost by scenario: projectile_122mm_dispersion.yaml, 40 runs each, 1 thread"
+  law='"kind": "power_law", "speed_mps": 20.1, "ref_height_m": 305.0, "exponent": 0.16, "cap_height_m": 305.0, "from_deg": 315.0'
+  for w in '{"name": "calm", "kind": "none"}' \
+           "{\"name\": \"power_law\", $law}" \
+           "{\"name\": \"dryden\", $law, \"turbulence\": {\"model\": \"dryden_8785c\", \"severity\": \"moderate\", \"span_m\": 0.35}}"; do
+    ns=$("$bin" bench campaigns/projectile_122mm_dispersion.yaml --threads 1 --repeat 3 \
+      --set runs=40 --set "winds=[$w]" | awk '$1 == 1 { print $4 }')
+    echo "$(echo "$w" | sed 's/.*"name": "\([a-z_]*\)".*/\1/'): $ns ns per RK4 step"
+  done
 fi
 
 if [ "$what" = all ] || [ "$what" = memory ]; then
