@@ -903,11 +903,14 @@ const Q11_SERIES: [f64; 12] = {
 /// Closed-form (Φ, chol Q) of the normalised first-order filter over a step r, given
 /// `em` = e^(−r) − 1 (`(-r).exp_m1()`): Φ = e^(−r), Q = 1 − e^(−2r) = −em (2 + em).
 #[inline]
+fn first_order_step(em: f64) -> (f64, f64) {
+    (1.0 + em, (-em * (2.0 + em)).sqrt())
+}
+
+/// [`first_order_step`] as matrices.
 fn first_order_discretise(em: f64) -> (Matrix, Matrix) {
-    let mut phi = ZERO;
-    let mut l = ZERO;
-    phi[0][0] = 1.0 + em;
-    l[0][0] = (-em * (2.0 + em)).sqrt();
+    let (mut phi, mut l) = (ZERO, ZERO);
+    (phi[0][0], l[0][0]) = first_order_step(em);
     (phi, l)
 }
 
@@ -1301,7 +1304,8 @@ impl Channel {
                 self.z[i] = (0..n).map(|k| step.phi[i][k] * z[k] + step.l[i][k] * eta[k]).sum();
             }
         } else if self.shape.kind == Kind::FirstOrder {
-            self.z[0] = (1.0 + em) * z[0] + (-em * (2.0 + em)).sqrt() * eta[0];
+            let (phi, l) = first_order_step(em);
+            self.z[0] = phi * z[0] + l * eta[0];
         } else {
             let s = double_pole_step(r.min(r_cap), em);
             if let Some(rate) = self.rate.as_mut() {
