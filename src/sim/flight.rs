@@ -99,8 +99,22 @@ impl Obs {
 pub trait Dynamics<const N: usize> {
     /// The state at t = 0.
     fn initial_state(&self, inp: &RunInputs) -> [f64; N];
+    /// State derivative at (t, y) in `phase`, and the observations there into `obs` when
+    /// given (the integrator asks for them at step ends only).
+    fn derivative(
+        &mut self,
+        inp: &RunInputs,
+        phase: &Phase,
+        t: f64,
+        y: &[f64; N],
+        obs: Option<&mut Obs>,
+    ) -> [f64; N];
     /// State derivative and observations at (t, y) in `phase`.
-    fn eval(&mut self, inp: &RunInputs, phase: &Phase, t: f64, y: &[f64; N]) -> ([f64; N], Obs);
+    fn eval(&mut self, inp: &RunInputs, phase: &Phase, t: f64, y: &[f64; N]) -> ([f64; N], Obs) {
+        let mut obs = Obs::default();
+        let d = self.derivative(inp, phase, t, y, Some(&mut obs));
+        (d, obs)
+    }
     /// Projects a state back onto its manifold (unit quaternion).
     fn project(_y: &mut [f64; N]) {}
     /// Attitude relative to local NED (yaw, pitch, roll, rad) and body rates relative to
@@ -209,21 +223,24 @@ pub fn rail_dir_i(inp: &RunInputs, local: &Local) -> Vec3 {
 /// Running maxima.
 #[derive(Debug, Clone, Copy, Default)]
 struct Maxima {
-    speed_mps: f64,
+    /// The square of the largest speed (the root of the largest square is the largest root).
+    speed_sq_m2ps2: f64,
     mach: f64,
     qbar_pa: f64,
     qbar_t_s: f64,
     accel_mps2: f64,
     alt_m: f64,
     alt_t_s: f64,
-    alt_downrange_m: f64,
+    /// Position (NED from the origin, m) at the highest altitude; its downrange distance is
+    /// taken at the end.
+    alt_pos_ned_m: Vec3,
     alpha_total_rad: f64,
     abs_rates_radps: Vec3,
 }
 
-fn downrange(inp: &RunInputs, k: &Kin) -> f64 {
+fn downrange(inp: &RunInputs, pos_ned_m: Vec3) -> f64 {
     let (s, c) = inp.launch.azimuth_rad.sin_cos();
-    k.local.pos_ned0_m[0] * c + k.local.pos_ned0_m[1] * s
+    pos_ned_m[0] * c + pos_ned_m[1] * s
 }
 
 /// The driver's view of a run in progress.
@@ -277,7 +294,7 @@ impl<M: Dynamics<N>, const N: usize> Flight<'_, M, N> {
 
     fn update(&mut self, t: f64, y: &[f64; N], k: &Kin, obs: &Obs) {
         let m = &mut self.max;
-        m.speed_mps = m.speed_mps.max(norm(k.vel_ned_mps));
+        m.speed_sq_m2ps2 = m.speed_sq_m2ps2.max(dot(k.vel_ned_mps, k.vel_ned_mps));
         m.mach = m.mach.max(obs.mach);
         if obs.qbar_pa > m.qbar_pa {
             m.qbar_pa = obs.qbar_pa;
@@ -287,7 +304,7 @@ impl<M: Dynamics<N>, const N: usize> Flight<'_, M, N> {
         if k.local.alt_m > m.alt_m {
             m.alt_m = k.local.alt_m;
             m.alt_t_s = t;
-            m.alt_downrange_m = downrange(self.inp, k);
+            m.alt_pos_ned_m = k.local.pos_ned0_m;
         }
         if let Some(alpha_t) = obs.total_alpha_rad().filter(|_| !self.phase.on_rail) {
             m.alpha_total_rad = m.alpha_total_rad.max(alpha_t);
@@ -418,8 +435,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
         rail_exit: None,
     };
     let mut stepper = Stepper::<N>::new(inp.method);
-    let mut t = 0.0;
-    let mut y = f.model.initial_state(inp);
+    let (t, y) = (0.0, f.model.initial_state(inp));
     let mut computer = None;
     if let Some(law) = &inp.control {
         let (_, obs) = f.model.eval(inp, &f.phase, t, &y);
@@ -429,7 +445,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
         f.phase.controls = Some(fc.update(t, &s, &inp.vehicle.aero.controls_at(t)));
         computer = Some(fc);
     }
-    let (mut f0, obs0) = f.model.eval(inp, &f.phase, t, &y);
+    let (f0, obs0) = f.model.eval(inp, &f.phase, t, &y);
     if let Some(every_s) = inp.trajectory_every_s {
         let k = kin(&inp.earth, t, &y);
         f.samples = Some((every_s, 1, vec![f.point(t, &y, &k, &obs0)]));
@@ -437,6 +453,10 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
     let mut k0 = kin(&inp.earth, t, &y);
     f.update(t, &y, &k0, &obs0);
     f.qbar_hist[1] = (0.0, obs0.qbar_pa);
+    // The state (t, y, f0 = y') is the end of `span`: the last step, at first a span of zero
+    // length at t = 0, after a rail exit one at the exit point. The stepper writes the next
+    // step into it; k0 is the kinematics of its end.
+    let mut span = Span::at(t, y, f0);
     let mut apogee_seen = false;
     let mut prev_span: Option<Span<N>> = None;
     let ground = inp.termination.ground_alt_m;
@@ -447,7 +467,31 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
         dot(earth.locate(t, [s[0], s[1], s[2]]).pos_ned0_m, l.dir_ned) - l.rail_length_m
     };
 
+    // The next breakpoint bounds the step (an absent one is infinite, which never does). The
+    // set changes only where a step lands on its least member (burnout, a gust start, a
+    // flight-computer sample), so it is found again only there.
+    let next_breakpoint = |t: f64, burning: bool, computer: Option<&FlightComputer>| {
+        let absent = f64::INFINITY;
+        let breakpoints = [
+            burnout_s.filter(|_| burning).unwrap_or(absent),
+            inp.termination.time_s.unwrap_or(absent),
+            gust_start[0],
+            gust_start[1],
+            gust_start[2],
+            computer.map_or(absent, FlightComputer::next_time_s),
+        ];
+        let mut t_stop = inp.max_time_s;
+        for bp in breakpoints {
+            if bp > t && bp < t_stop {
+                t_stop = bp;
+            }
+        }
+        t_stop
+    };
+    let mut t_stop = next_breakpoint(t, f.phase.burning, computer.as_ref());
+
     loop {
+        let t = span.t1;
         if t >= inp.max_time_s {
             return Err(SimFailure {
                 message: format!(
@@ -456,26 +500,18 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
                 ),
             });
         }
-        // The next breakpoint bounds the step (an absent one is infinite, which never does).
-        let mut t_stop = inp.max_time_s;
-        let absent = f64::INFINITY;
-        let breakpoints = [
-            burnout_s.filter(|_| f.phase.burning).unwrap_or(absent),
-            inp.termination.time_s.unwrap_or(absent),
-            gust_start[0],
-            gust_start[1],
-            gust_start[2],
-            computer.as_ref().map_or(absent, FlightComputer::next_time_s),
-        ];
-        for bp in breakpoints {
-            if bp > t && bp < t_stop {
-                t_stop = bp;
-            }
+        if t >= t_stop {
+            t_stop = next_breakpoint(t, f.phase.burning, computer.as_ref());
         }
-        let (span, obs1) = {
+        let obs1 = {
             let (model, phase) = (&mut f.model, &f.phase);
             stepper
-                .step(&mut |tt, yy| model.eval(inp, phase, tt, yy), t, &y, &f0, t_stop, M::project)
+                .step(
+                    &mut |tt, yy, obs| model.derivative(inp, phase, tt, yy, obs),
+                    &mut span,
+                    t_stop,
+                    M::project,
+                )
                 .map_err(ode_failure)?
         };
         f.steps += 1;
@@ -494,7 +530,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
             let (fe, obse) = f.model.eval(inp, &f.phase, te, &ye);
             let ke = kin(earth, te, &ye);
             f.update(te, &ye, &ke, &obse);
-            (t, y, f0, k0) = (te, ye, fe, ke);
+            (span, k0) = (Span::at(te, ye, fe), ke);
             prev_span = None;
             continue;
         }
@@ -522,7 +558,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
             if ka.local.alt_m >= f.max.alt_m {
                 f.max.alt_m = ka.local.alt_m;
                 f.max.alt_t_s = ta;
-                f.max.alt_downrange_m = downrange(inp, &ka);
+                f.max.alt_pos_ned_m = ka.local.pos_ned0_m;
             }
             if inp.termination.at_apogee {
                 return Ok(finish(f, (EndEvent::Apogee, ta, &ya), &span));
@@ -539,16 +575,19 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
         f.sample(&span, t1);
         f.update(t1, &span.y1, &k1, &obs1);
         f.track_qbar(&span, prev_span.as_ref(), t1, obs1.qbar_pa);
-        (t, y, f0, k0) = (t1, span.y1, span.f1, k1);
+        k0 = k1;
         // The dynamic-pressure peak is refined on this span or the previous one, once: after
         // it, no span need be kept (a copy of one every step saved).
         prev_span = if f.qbar_peak_found { None } else { Some(span) };
+        // From here on (t, y) is the end of the span; a restart replaces its derivative f0
+        // (the previous span, above, keeps the one before the discontinuity).
+        let (t, y) = (t1, &span.y1);
         if gust_started {
-            f0 = f.model.eval(inp, &f.phase, t, &y).0;
+            span.f1 = f.model.derivative(inp, &f.phase, t, y, None);
         }
 
         if inp.termination.time_s == Some(t) {
-            return Ok(finish(f, (EndEvent::Time, t, &y), &span));
+            return Ok(finish(f, (EndEvent::Time, t, y), &span));
         }
         let mut restart = false;
         for (origin, start) in f.phase.gust_origin_m.iter_mut().zip(gust_start).filter(|_| timed_gusts) {
@@ -565,13 +604,13 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
         // The flight computer samples the state at the end of a step that lands on its
         // sample time (no step straddles one) and holds its new positions until the next.
         if let Some(fc) = computer.as_mut().filter(|fc| fc.next_time_s() <= t) {
-            let (_, obs) = f.model.eval(inp, &f.phase, t, &y);
-            let s = f.sensed(t, &y, &obs)?;
+            let (_, obs) = f.model.eval(inp, &f.phase, t, y);
+            let s = f.sensed(t, y, &obs)?;
             f.phase.controls = Some(fc.update(t, &s, &inp.vehicle.aero.controls_at(t)));
             restart = true;
         }
         if restart {
-            f0 = f.model.eval(inp, &f.phase, t, &y).0;
+            span.f1 = f.model.derivative(inp, &f.phase, t, y, None);
         }
     }
 }
@@ -610,7 +649,7 @@ fn finish<M: Dynamics<N>, const N: usize>(
         flight_time_s: te,
         apogee_alt_m: max.alt_m,
         apogee_t_s: max.alt_t_s,
-        apogee_downrange_m: max.alt_downrange_m,
+        apogee_downrange_m: downrange(inp, max.alt_pos_ned_m),
         burnout_t_s: f.burnout.map(|b| b.0),
         burnout_alt_m: f.burnout.map(|b| b.1),
         burnout_speed_mps: f.burnout.map(|b| b.2),
@@ -629,7 +668,7 @@ fn finish<M: Dynamics<N>, const N: usize>(
             .filter(|_| ground)
             .map(|(a, _)| [a[2].to_degrees(), a[1].to_degrees(), a[0].to_degrees()]),
         impact_alpha_total_deg: obs.total_alpha_rad().filter(|_| ground).map(f64::to_degrees),
-        max_speed_mps: max.speed_mps,
+        max_speed_mps: max.speed_sq_m2ps2.sqrt(),
         max_mach: max.mach,
         max_qbar_pa: max.qbar_pa,
         max_qbar_t_s: max.qbar_t_s,

@@ -133,6 +133,13 @@ impl<const N: usize> Span<N> {
         Self { t0, t1, y0, y1, f0, f1, r5: None }
     }
 
+    /// A span of zero length at (t, y) with derivative `f`: the start of an integration, or
+    /// of its restart from a located event.
+    #[must_use]
+    pub fn at(t: f64, y: [f64; N], f: [f64; N]) -> Self {
+        Self::hermite(t, t, y, y, f, f)
+    }
+
     fn with_r5(
         t0: f64,
         t1: f64,
@@ -276,10 +283,15 @@ const FAC_SHRINK_INV: f64 = 5.0;
 /// Consecutive rejections within one call before giving up.
 const MAX_REJECTIONS: u32 = 100;
 
-/// Whether every component is finite (without an early exit, so the test is branch-free).
+/// Whether every component is finite, branch-free: 0 x is 0 for a finite x and NaN for an
+/// infinite or NaN one, and a NaN survives the sums (four of them, in independent lanes).
 #[inline]
 fn all_finite<const N: usize>(v: &[f64; N]) -> bool {
-    v.iter().fold(true, |ok, x| ok & x.is_finite())
+    let mut acc = [0.0f64; 4];
+    for (i, x) in v.iter().enumerate() {
+        acc[i % 4] += x * 0.0;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) == 0.0
 }
 
 /// `x.floor()` for `x >= 0` (or -0, NaN), without the library call `floor` is on baseline
@@ -315,8 +327,8 @@ struct Dp5Trial<const N: usize, A> {
 
 /// One DOPRI5 attempt from (t, y), f0 = f(t, y), to t1. None when a stage state, y1 or f(t1, y1)
 /// is not finite (f is never evaluated at a non-finite state).
-fn dopri5_trial<const N: usize, A>(
-    f: &mut impl FnMut(f64, &[f64; N]) -> ([f64; N], A),
+fn dopri5_trial<const N: usize, A: Default>(
+    f: &mut impl FnMut(f64, &[f64; N], Option<&mut A>) -> [f64; N],
     t: f64,
     t1: f64,
     y: &[f64; N],
@@ -334,7 +346,7 @@ fn dopri5_trial<const N: usize, A>(
             return None;
         }
         *evaluations += 1;
-        k[s] = f(t + DP_C[s] * h, &ys).0;
+        k[s] = f(t + DP_C[s] * h, &ys, None);
     }
     let b = &DP_A[6];
     let mut y1: [f64; N] = std::array::from_fn(|i| y[i] + h * (0..6).map(|j| b[j] * k[j][i]).sum::<f64>());
@@ -343,7 +355,8 @@ fn dopri5_trial<const N: usize, A>(
         return None;
     }
     *evaluations += 1;
-    let (f1, aux) = f(t1, &y1);
+    let mut aux = A::default();
+    let f1 = f(t1, &y1, Some(&mut aux));
     if !all_finite(&f1) {
         return None;
     }
@@ -392,10 +405,13 @@ impl<const N: usize> Stepper<N> {
         self.stats
     }
 
-    /// One accepted step from (t, y) where f0 = f(t, y), ending at or before t_stop (> t).
+    /// One accepted step from the end of `span` (t = span.t1, y = span.y1, f0 = span.f1 =
+    /// f(t, y)), ending at or before t_stop (> t): `span` becomes the span of the step, whose
+    /// start is the old end (written in place: a span is not copied out of the stepper).
+    /// `f(t, y, aux)` is the right-hand side; it fills `aux` when given one, which the stepper
+    /// asks for at the step end only (not at the inner stages), and returns that value.
     /// `project` is applied to the new state before its derivative is evaluated (e.g.
-    /// renormalise a quaternion). Returns the span of the step and the auxiliary value of f
-    /// at its end.
+    /// renormalise a quaternion).
     ///
     /// RK4: 4 evaluations (k2, k3, k4 and f(t1, y1), which is the next step's f0); the step
     /// ends at the next grid point k dt_s after t, or at t_stop if that comes first or the grid
@@ -409,44 +425,47 @@ impl<const N: usize> Stepper<N> {
     /// [`OdeError::NonFinite`] if y or f0 is not finite, or a trial state or derivative is not
     /// finite (RK4 at once; DOPRI5 after shrinking the step below the minimum);
     /// [`OdeError::StepTooSmall`] if DOPRI5's error control asks for a step below
-    /// 1e-12 max(1, |t|) s or rejects 100 attempts in a row.
+    /// 1e-12 max(1, |t|) s or rejects 100 attempts in a row. After an error `span` is the
+    /// span of zero length at the old end ([`Span::at`]).
     ///
     /// # Panics
     ///
     /// If t_stop <= t (or either is NaN).
-    pub fn step<A: Copy>(
+    pub fn step<A: Default>(
         &mut self,
-        f: &mut impl FnMut(f64, &[f64; N]) -> ([f64; N], A),
-        t: f64,
-        y: &[f64; N],
-        f0: &[f64; N],
+        f: &mut impl FnMut(f64, &[f64; N], Option<&mut A>) -> [f64; N],
+        span: &mut Span<N>,
         t_stop: f64,
         project: impl Fn(&mut [f64; N]),
-    ) -> Result<(Span<N>, A), OdeError> {
+    ) -> Result<A, OdeError> {
+        let t = span.t1;
         assert!(t_stop > t, "step needs t_stop > t (t = {t}, t_stop = {t_stop})");
+        // The new span starts where the old one ended.
+        (span.t0, span.y0, span.f0, span.r5) = (t, span.y1, span.f1, None);
         match self.method {
             // RK4 checks its first stage state y + h/2 f0 before any evaluation, which is not
             // finite when y or f0 is not (h > 0): the same error at no extra cost.
-            Method::Rk4 { .. } => self.step_rk4(f, t, y, f0, t_stop, &project),
+            Method::Rk4 { .. } => self.step_rk4(f, span, t_stop, &project),
             Method::Dopri5 { .. } => {
-                if !all_finite(y) || !all_finite(f0) {
+                if !all_finite(&span.y0) || !all_finite(&span.f0) {
                     return Err(OdeError::NonFinite { t_s: t });
                 }
-                self.step_dopri5(f, t, y, f0, t_stop, &project)
+                self.step_dopri5(f, span, t_stop, &project)
             }
         }
     }
 
-    fn step_rk4<A: Copy>(
+    /// The RK4 step from (span.t0, span.y0, span.f0), which [`Stepper::step`] has set, to the
+    /// end it writes into `span`.
+    fn step_rk4<A: Default>(
         &mut self,
-        f: &mut impl FnMut(f64, &[f64; N]) -> ([f64; N], A),
-        t: f64,
-        y: &[f64; N],
-        k1: &[f64; N],
+        f: &mut impl FnMut(f64, &[f64; N], Option<&mut A>) -> [f64; N],
+        span: &mut Span<N>,
         t_stop: f64,
         project: &impl Fn(&mut [f64; N]),
-    ) -> Result<(Span<N>, A), OdeError> {
+    ) -> Result<A, OdeError> {
         let Method::Rk4 { dt_s } = self.method else { unreachable!("step_rk4 with another method") };
+        let (t, y, k1) = (span.t0, &span.y0, &span.f0);
         // Next grid point strictly after t (a t within 1e-12 relative below a grid point counts
         // as on it).
         let x = t / dt_s;
@@ -461,43 +480,45 @@ impl<const N: usize> Stepper<N> {
         let h = t1 - t;
         let nonfinite = || Err(OdeError::NonFinite { t_s: t });
         let stage = |k: &[f64; N], s: f64| -> [f64; N] { std::array::from_fn(|i| y[i] + s * k[i]) };
-        let mut eval = |tt: f64, yy: &[f64; N], stats: &mut Stats| {
-            stats.evaluations += 1;
-            f(tt, yy)
-        };
         let y2 = stage(k1, 0.5 * h);
         if !all_finite(&y2) {
             return nonfinite();
         }
-        let k2 = eval(t + 0.5 * h, &y2, &mut self.stats).0;
+        self.stats.evaluations += 1;
+        let k2 = f(t + 0.5 * h, &y2, None);
         let y3 = stage(&k2, 0.5 * h);
         if !all_finite(&y3) {
             return nonfinite();
         }
-        let k3 = eval(t + 0.5 * h, &y3, &mut self.stats).0;
+        self.stats.evaluations += 1;
+        let k3 = f(t + 0.5 * h, &y3, None);
         let y4 = stage(&k3, h);
         if !all_finite(&y4) {
             return nonfinite();
         }
-        let k4 = eval(t1, &y4, &mut self.stats).0;
+        self.stats.evaluations += 1;
+        let k4 = f(t1, &y4, None);
         let mut y1: [f64; N] =
             std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
         project(&mut y1);
         if !all_finite(&y1) {
             return nonfinite();
         }
-        let (f1, aux) = eval(t1, &y1, &mut self.stats);
+        let mut aux = A::default();
+        self.stats.evaluations += 1;
+        let f1 = f(t1, &y1, Some(&mut aux));
         if !all_finite(&f1) {
             return nonfinite();
         }
         self.stats.accepted_steps += 1;
-        Ok((Span::hermite(t, t1, *y, y1, *k1, f1), aux))
+        (span.t1, span.y1, span.f1) = (t1, y1, f1);
+        Ok(aux)
     }
 
     /// Initial step of HNW I §II.4 (`hinit` of `dopri5.f`, order 5): one explicit Euler trial.
     fn initial_step<A>(
         &mut self,
-        f: &mut impl FnMut(f64, &[f64; N]) -> ([f64; N], A),
+        f: &mut impl FnMut(f64, &[f64; N], Option<&mut A>) -> [f64; N],
         (t, y, f0): (f64, &[f64; N], &[f64; N]),
         t_stop: f64,
         project: &impl Fn(&mut [f64; N]),
@@ -514,7 +535,7 @@ impl<const N: usize> Stepper<N> {
             return h0;
         }
         self.stats.evaluations += 1;
-        let f1 = f(t + h0, &y1).0;
+        let f1 = f(t + h0, &y1, None);
         let d2 = rms(|i| f1[i] - f0[i], &sk) / h0;
         if !d2.is_finite() {
             return h0;
@@ -523,15 +544,17 @@ impl<const N: usize> Stepper<N> {
         (100.0 * h0).min(h1).min(h_max_s)
     }
 
-    fn step_dopri5<A: Copy>(
+    /// The DOPRI5 step from (span.t0, span.y0, span.f0), which [`Stepper::step`] has set: on
+    /// success `span` becomes the accepted step's.
+    fn step_dopri5<A: Default>(
         &mut self,
-        f: &mut impl FnMut(f64, &[f64; N]) -> ([f64; N], A),
-        t: f64,
-        y: &[f64; N],
-        f0: &[f64; N],
+        f: &mut impl FnMut(f64, &[f64; N], Option<&mut A>) -> [f64; N],
+        span: &mut Span<N>,
         t_stop: f64,
         project: &impl Fn(&mut [f64; N]),
-    ) -> Result<(Span<N>, A), OdeError> {
+    ) -> Result<A, OdeError> {
+        let (t, y, f0) = (span.t0, span.y0, span.f0);
+        let (y, f0) = (&y, &f0);
         let Method::Dopri5 { rtol, atol, h_max_s, h_init_s } = self.method else {
             unreachable!("step_dopri5 with another method")
         };
@@ -579,7 +602,8 @@ impl<const N: usize> Stepper<N> {
                 self.err_prev = err.max(1e-4);
                 self.h_next_s = h_new;
                 self.stats.accepted_steps += 1;
-                return Ok((dopri5_span(t, t1, y, &trial), trial.aux));
+                *span = dopri5_span(t, t1, y, &trial);
+                return Ok(trial.aux);
             }
             self.stats.rejected_steps += 1;
             rejections += 1;
@@ -590,6 +614,32 @@ impl<const N: usize> Stepper<N> {
                 h_step / FAC_SHRINK_INV
             };
         }
+    }
+}
+
+#[cfg(test)]
+impl<const N: usize> Stepper<N> {
+    /// [`Stepper::step`] from (t, y, f0 = f(t, y)) with a right-hand side that always returns
+    /// its auxiliary value, returning the span: the form the tests are written in.
+    fn step_from<A: Default>(
+        &mut self,
+        f: &mut impl FnMut(f64, &[f64; N]) -> ([f64; N], A),
+        t: f64,
+        y: &[f64; N],
+        f0: &[f64; N],
+        t_stop: f64,
+        project: impl Fn(&mut [f64; N]),
+    ) -> Result<(Span<N>, A), OdeError> {
+        let mut span = Span::at(t, *y, *f0);
+        let mut g = |tt: f64, yy: &[f64; N], aux: Option<&mut A>| {
+            let (d, a) = f(tt, yy);
+            if let Some(aux) = aux {
+                *aux = a;
+            }
+            d
+        };
+        let aux = self.step(&mut g, &mut span, t_stop, project)?;
+        Ok((span, aux))
     }
 }
 
@@ -611,7 +661,7 @@ mod tests {
         let mut f0 = f(t, &y).0;
         let mut spans = Vec::new();
         while t < t_end {
-            let (span, ()) = stepper.step(f, t, &y, &f0, t_end, |_| {}).expect("step");
+            let (span, ()) = stepper.step_from(f, t, &y, &f0, t_end, |_| {}).expect("step");
             (t, y, f0) = (span.t1, span.y1, span.f1);
             spans.push(span);
         }
@@ -627,7 +677,8 @@ mod tests {
     ) -> (Span<N>, f64) {
         let f0 = f(t, y).0;
         let mut evals = 0;
-        let tr = dopri5_trial(f, t, t + h, y, &f0, &|_: &mut [f64; N]| {}, &mut evals).expect("finite");
+        let mut g = |tt: f64, yy: &[f64; N], _: Option<&mut ()>| f(tt, yy).0;
+        let tr = dopri5_trial(&mut g, t, t + h, y, &f0, &|_: &mut [f64; N]| {}, &mut evals).expect("finite");
         assert_eq!(evals, 6);
         // Embedded error estimate, unscaled (atol = 1, rtol = 0).
         let est = dopri5_error(&tr, y, h, 0.0, 1.0);
@@ -682,23 +733,37 @@ mod tests {
     }
 
     #[test]
+    fn all_finite_finds_any_infinity_or_nan() {
+        let mut v = [f64::MAX, -f64::MAX, f64::MIN_POSITIVE, -0.0, 1.0, 5e-324, 3.0];
+        assert!(all_finite(&v));
+        for i in 0..v.len() {
+            for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+                let keep = v[i];
+                v[i] = bad;
+                assert!(!all_finite(&v), "{bad} at {i}");
+                v[i] = keep;
+            }
+        }
+    }
+
+    #[test]
     fn rk4_resumes_on_the_grid_after_a_breakpoint() {
         let mut st = Stepper::new(Method::Rk4 { dt_s: 0.1 });
         let y = [1.0, 0.0];
         let f0 = oscillator(0.0, &y).0;
         let mut f = oscillator;
-        let (s, ()) = st.step(&mut f, 0.3, &y, &f0, 0.37, NO_PROJECT).unwrap();
+        let (s, ()) = st.step_from(&mut f, 0.3, &y, &f0, 0.37, NO_PROJECT).unwrap();
         assert_eq!(s.t1, 0.37);
-        let (s, ()) = st.step(&mut f, 0.37, &s.y1, &s.f1, 10.0, NO_PROJECT).unwrap();
+        let (s, ()) = st.step_from(&mut f, 0.37, &s.y1, &s.f1, 10.0, NO_PROJECT).unwrap();
         assert_eq!(s.t1, 4.0 * 0.1);
         // A start a hair below a grid point skips it ...
-        let (s, ()) = st.step(&mut f, 0.4 - 1e-15, &y, &f0, 10.0, NO_PROJECT).unwrap();
+        let (s, ()) = st.step_from(&mut f, 0.4 - 1e-15, &y, &f0, 10.0, NO_PROJECT).unwrap();
         assert_eq!(s.t1, 5.0 * 0.1);
         // ... and a grid point a hair below t_stop is not left as a sliver step.
-        let (s, ()) = st.step(&mut f, 0.4, &y, &f0, 0.5 + 1e-15, NO_PROJECT).unwrap();
+        let (s, ()) = st.step_from(&mut f, 0.4, &y, &f0, 0.5 + 1e-15, NO_PROJECT).unwrap();
         assert_eq!(s.t1, 0.5 + 1e-15);
         // A tiny remainder to t_stop is simply taken.
-        let (s, ()) = st.step(&mut f, 0.5, &y, &f0, 0.5 + 1e-14, NO_PROJECT).unwrap();
+        let (s, ()) = st.step_from(&mut f, 0.5, &y, &f0, 0.5 + 1e-14, NO_PROJECT).unwrap();
         assert_eq!(s.t1, 0.5 + 1e-14);
         assert_eq!(st.stats().accepted_steps, 5);
     }
@@ -879,7 +944,7 @@ mod tests {
         let exact = projectile_landing_s();
         for method in [Method::Rk4 { dt_s: 10.0 }, dopri5(1e-6, 10.0, 10.0)] {
             let mut st = Stepper::new(method);
-            let (span, ()) = st.step(&mut projectile, 0.0, &y0, &f0, 10.0, NO_PROJECT).unwrap();
+            let (span, ()) = st.step_from(&mut projectile, 0.0, &y0, &f0, 10.0, NO_PROJECT).unwrap();
             assert_eq!((span.t0, span.t1), (0.0, 10.0), "{method:?}");
             assert!(span.y1[0] < 0.0);
             let mut calls = 0;
@@ -903,7 +968,7 @@ mod tests {
         let f0 = projectile(0.0, &y0).0;
         for method in [Method::Rk4 { dt_s: 10.0 }, dopri5(1e-6, 10.0, 10.0)] {
             let mut st = Stepper::new(method);
-            let (span, ()) = st.step(&mut projectile, 0.0, &y0, &f0, 10.0, NO_PROJECT).unwrap();
+            let (span, ()) = st.step_from(&mut projectile, 0.0, &y0, &f0, 10.0, NO_PROJECT).unwrap();
             let te = span.locate(|t, y| y[0] - (5.0 - 2.0 * t));
             assert!((te - exact).abs() < 1e-12, "{method:?}: {te} vs {exact}");
             // Ignoring t would find the y = 5 crossing instead, well away from it.
@@ -935,7 +1000,7 @@ mod tests {
                 let mut f0 = rot(t, &y).0;
                 let mut worst: f64 = 0.0;
                 while t < 20.0 {
-                    let (s, ()) = st.step(&mut rot, t, &y, &f0, 20.0, project).unwrap();
+                    let (s, ()) = st.step_from(&mut rot, t, &y, &f0, 20.0, project).unwrap();
                     // f1 is the derivative at the (projected) end state.
                     assert_eq!(s.f1, rot(s.t1, &s.y1).0);
                     worst = worst.max((s.y1[0].hypot(s.y1[1]) - 1.0).abs());
@@ -962,7 +1027,7 @@ mod tests {
             let (mut t, mut y) = (0.0, [1.0]);
             let mut f0 = f(t, &y).0;
             while t < 3.0 {
-                let (s, aux) = st.step(&mut f, t, &y, &f0, 3.0, |_| {}).unwrap();
+                let (s, aux) = st.step_from(&mut f, t, &y, &f0, 3.0, |_| {}).unwrap();
                 assert_eq!((aux.0, aux.1), (s.t1, s.y1[0]), "{method:?}");
                 assert_eq!(aux.2, 1 + st.stats().evaluations, "{method:?}: not the last call");
                 (t, y, f0) = (s.t1, s.y1, s.f1);
@@ -986,15 +1051,15 @@ mod tests {
         let (mut t, mut y) = (0.0, [1.0, 0.0]);
         let mut f0 = f(t, &y).0;
         for _ in 0..20 {
-            let (s, ()) = st.step(&mut f, t, &y, &f0, 100.0, NO_PROJECT).unwrap();
+            let (s, ()) = st.step_from(&mut f, t, &y, &f0, 100.0, NO_PROJECT).unwrap();
             (t, y, f0) = (s.t1, s.y1, s.f1);
         }
         let h_settled = st.h_next_s;
         let t_stop = t + 1e-3 * h_settled;
-        let (s, ()) = st.step(&mut f, t, &y, &f0, t_stop, NO_PROJECT).unwrap();
+        let (s, ()) = st.step_from(&mut f, t, &y, &f0, t_stop, NO_PROJECT).unwrap();
         assert_eq!(s.t1, t_stop);
         (t, y, f0) = (s.t1, s.y1, s.f1);
-        let (s, ()) = st.step(&mut f, t, &y, &f0, 100.0, NO_PROJECT).unwrap();
+        let (s, ()) = st.step_from(&mut f, t, &y, &f0, 100.0, NO_PROJECT).unwrap();
         assert!(s.t1 - s.t0 >= 0.5 * h_settled, "resumed with {} after {h_settled}", s.t1 - s.t0);
         // An awkward t_stop is hit bit-exactly.
         let spans = integrate(&mut Stepper::new(dopri5(1e-9, 0.7, 0.0)), &mut f, 0.1, [1.0, 0.0], 1.0 / 3.0);
@@ -1009,7 +1074,7 @@ mod tests {
         let (mut t, mut y) = (0.0, [1.0]);
         let mut f0 = f(t, &y).0;
         let err = loop {
-            match st.step(&mut f, t, &y, &f0, 2.0, |_| {}) {
+            match st.step_from(&mut f, t, &y, &f0, 2.0, |_| {}) {
                 Ok((s, ())) => (t, y, f0) = (s.t1, s.y1, s.f1),
                 Err(e) => break e,
             }
@@ -1030,7 +1095,7 @@ mod tests {
         let (mut t, mut y) = (0.0, [1.0]);
         let mut f0 = f(t, &y).0;
         let err = loop {
-            match st.step(&mut f, t, &y, &f0, 2.0, |_| {}) {
+            match st.step_from(&mut f, t, &y, &f0, 2.0, |_| {}) {
                 Ok((s, ())) => (t, y, f0) = (s.t1, s.y1, s.f1),
                 Err(e) => break e,
             }
@@ -1041,7 +1106,7 @@ mod tests {
         let (mut t, mut y) = (0.0, [1.0]);
         let mut f0 = f(t, &y).0;
         let err = loop {
-            match st.step(&mut f, t, &y, &f0, 2.0, |_| {}) {
+            match st.step_from(&mut f, t, &y, &f0, 2.0, |_| {}) {
                 Ok((s, ())) => (t, y, f0) = (s.t1, s.y1, s.f1),
                 Err(e) => break e,
             }
@@ -1051,7 +1116,7 @@ mod tests {
         assert!((y[0] - (-t_s).exp()).abs() < 1e-7, "state {y:?} at {t_s}");
         // A non-finite input state fails at once.
         let mut st = Stepper::new(dopri5(1e-8, f64::INFINITY, 0.0));
-        let r = st.step(&mut f, 0.0, &[f64::INFINITY], &[0.0], 1.0, |_| {});
+        let r = st.step_from(&mut f, 0.0, &[f64::INFINITY], &[0.0], 1.0, |_| {});
         assert_eq!(r.unwrap_err(), OdeError::NonFinite { t_s: 0.0 });
         assert_eq!(st.stats().evaluations, 0);
     }

@@ -48,7 +48,14 @@ impl Dynamics<N> for PointMass {
         [r[0], r[1], r[2], v[0], v[1], v[2], 0.0]
     }
 
-    fn eval(&mut self, inp: &RunInputs, phase: &Phase, t: f64, y: &[f64; N]) -> ([f64; N], Obs) {
+    fn derivative(
+        &mut self,
+        inp: &RunInputs,
+        phase: &Phase,
+        t: f64,
+        y: &[f64; N],
+        obs: Option<&mut Obs>,
+    ) -> [f64; N] {
         let k = kin(&inp.earth, t, y);
         let air = inp.atmosphere.at(k.local.alt_m);
         let (w, _) = air_motion(inp, self.turbulence.as_mut(), phase, t, &k, y[6]);
@@ -76,17 +83,19 @@ impl Dynamics<N> for PointMass {
         if phase.on_rail {
             a = rail_constrained(&inp.earth, r, v, a, rail_dir_i(inp, &k.local));
         }
-        let obs = Obs {
-            mach,
-            qbar_pa,
-            airspeed_mps: airspeed,
-            mass_kg,
-            accel_mps2: norm(sub(a, g)),
-            thrust_n,
-            vel_air_body_mps: None,
-            total_alpha_known_rad: None,
-        };
-        ([y[3], y[4], y[5], a[0], a[1], a[2], airspeed], obs)
+        if let Some(obs) = obs {
+            *obs = Obs {
+                mach,
+                qbar_pa,
+                airspeed_mps: airspeed,
+                mass_kg,
+                accel_mps2: norm(sub(a, g)),
+                thrust_n,
+                vel_air_body_mps: None,
+                total_alpha_known_rad: None,
+            };
+        }
+        [y[3], y[4], y[5], a[0], a[1], a[2], airspeed]
     }
 }
 

@@ -179,7 +179,14 @@ impl Dynamics<N> for RigidBody {
         [r[0], r[1], r[2], v[0], v[1], v[2], q[0], q[1], q[2], q[3], w[0], w[1], w[2], 0.0]
     }
 
-    fn eval(&mut self, inp: &RunInputs, phase: &Phase, t: f64, y: &[f64; N]) -> ([f64; N], Obs) {
+    fn derivative(
+        &mut self,
+        inp: &RunInputs,
+        phase: &Phase,
+        t: f64,
+        y: &[f64; N],
+        obs: Option<&mut Obs>,
+    ) -> [f64; N] {
         let r = [y[0], y[1], y[2]];
         let v = [y[3], y[4], y[5]];
         let q = [y[6], y[7], y[8], y[9]];
@@ -255,17 +262,19 @@ impl Dynamics<N> for RigidBody {
             m.inv_inertia_kgm2.as_ref().map_or([f64::NAN; 3], |inv| mul_vec(inv, rhs))
         };
         let q_dot = quat::derivative(&q, w);
-        let obs = Obs {
-            mach: flow.mach,
-            qbar_pa: flow.qbar_pa,
-            airspeed_mps: flow.airspeed_mps,
-            mass_kg,
-            accel_mps2: norm(sub(a, g)),
-            thrust_n: thrust_n + loads.thrust_n,
-            vel_air_body_mps: Some(v_air_b),
-            total_alpha_known_rad: loads.total_alpha_rad,
-        };
-        let d = [
+        if let Some(obs) = obs {
+            *obs = Obs {
+                mach: flow.mach,
+                qbar_pa: flow.qbar_pa,
+                airspeed_mps: flow.airspeed_mps,
+                mass_kg,
+                accel_mps2: norm(sub(a, g)),
+                thrust_n: thrust_n + loads.thrust_n,
+                vel_air_body_mps: Some(v_air_b),
+                total_alpha_known_rad: loads.total_alpha_rad,
+            };
+        }
+        [
             v[0],
             v[1],
             v[2],
@@ -280,8 +289,7 @@ impl Dynamics<N> for RigidBody {
             w_dot[1],
             w_dot[2],
             flow.airspeed_mps,
-        ];
-        (d, obs)
+        ]
     }
 
     fn project(y: &mut [f64; N]) {
