@@ -318,10 +318,14 @@ impl Earth {
     }
 
     /// Velocity relative to the Earth in local NED axes, `c_ned_i (v_i - omega_i x r_i)`, m/s,
-    /// of the state (`r_i`, `v_i`) whose [`Local`] is `local`.
+    /// of the state (`r_i`, `v_i`) whose [`Local`] is `local`: `v_i` itself on the flat Earth
+    /// (identity axes, no rotation), without the operations.
     #[inline]
     #[must_use]
     pub fn vel_ned_mps(&self, local: &Local, r_i: Vec3, v_i: Vec3) -> Vec3 {
+        if self.is_flat() {
+            return v_i;
+        }
         mul_vec(&local.c_ned_i, sub(v_i, cross(self.omega_i(), r_i)))
     }
 

@@ -450,12 +450,13 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
         let k = kin(&inp.earth, t, &y);
         f.samples = Some((every_s, 1, vec![f.point(t, &y, &k, &obs0)]));
     }
-    let mut k0 = kin(&inp.earth, t, &y);
-    f.update(t, &y, &k0, &obs0);
+    let k = kin(&inp.earth, t, &y);
+    f.update(t, &y, &k, &obs0);
+    let mut k0 = (k.local.alt_m, k.vel_ned_mps);
     f.qbar_hist[1] = (0.0, obs0.qbar_pa);
     // The state (t, y, f0 = y') is the end of `span`: the last step, at first a span of zero
     // length at t = 0, after a rail exit one at the exit point. The stepper writes the next
-    // step into it; k0 is the kinematics of its end.
+    // step into it; k0 is the altitude and the velocity relative to the Earth (NED) of its end.
     let mut span = Span::at(t, y, f0);
     let mut apogee_seen = false;
     let mut prev_span: Option<Span<N>> = None;
@@ -496,7 +497,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
             return Err(SimFailure {
                 message: format!(
                     "no termination event within max_time_s = {} s (altitude {:.1} m at the end)",
-                    inp.max_time_s, k0.local.alt_m
+                    inp.max_time_s, k0.0
                 ),
             });
         }
@@ -530,7 +531,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
             let (fe, obse) = f.model.eval(inp, &f.phase, te, &ye);
             let ke = kin(earth, te, &ye);
             f.update(te, &ye, &ke, &obse);
-            (span, k0) = (Span::at(te, ye, fe), ke);
+            (span, k0) = (Span::at(te, ye, fe), (ke.local.alt_m, ke.vel_ned_mps));
             prev_span = None;
             continue;
         }
@@ -540,7 +541,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
         let mut gust_started = false;
         for (i, alt) in inp.wind.gust_start_alt_m.iter().enumerate().filter(|_| altitude_gusts) {
             if let Some(a) = alt.filter(|_| f.phase.gust_origin_m[i].is_nan()) {
-                let (g0, g1) = (k0.local.alt_m - a, k1.local.alt_m - a);
+                let (g0, g1) = (k0.0 - a, k1.local.alt_m - a);
                 if g0 != 0.0 && (g1 == 0.0 || g0.signum() != g1.signum()) {
                     let te = span.locate(|tt, s| alt_of(tt, s) - a);
                     f.phase.gust_origin_m[i] = span.state_at(te)[N - 1];
@@ -549,7 +550,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
             }
         }
 
-        if !apogee_seen && k0.vel_ned_mps[2] < 0.0 && k1.vel_ned_mps[2] >= 0.0 {
+        if !apogee_seen && k0.1[2] < 0.0 && k1.vel_ned_mps[2] >= 0.0 {
             apogee_seen = true;
             let ta = span.locate(vd_of);
             let mut ya = span.state_at(ta);
@@ -565,7 +566,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
             }
         }
 
-        if k0.local.alt_m > ground && k1.local.alt_m <= ground {
+        if k0.0 > ground && k1.local.alt_m <= ground {
             let te = span.locate(|tt, s| alt_of(tt, s) - ground);
             let mut ye = span.state_at(te);
             M::project(&mut ye);
@@ -575,7 +576,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
         f.sample(&span, t1);
         f.update(t1, &span.y1, &k1, &obs1);
         f.track_qbar(&span, prev_span.as_ref(), t1, obs1.qbar_pa);
-        k0 = k1;
+        k0 = (k1.local.alt_m, k1.vel_ned_mps);
         // The dynamic-pressure peak is refined on this span or the previous one, once: after
         // it, no span need be kept (a copy of one every step saved).
         prev_span = if f.qbar_peak_found { None } else { Some(span) };
@@ -597,7 +598,7 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
             }
         }
         if f.phase.burning && burnout_s == Some(t) {
-            f.burnout = Some((t, k0.local.alt_m, norm(k0.vel_ned_mps)));
+            f.burnout = Some((t, k0.0, norm(k0.1)));
             f.phase.burning = false;
             restart = true;
         }
