@@ -192,10 +192,13 @@ fn has_rates(s: &TurbulenceSample) -> bool {
 }
 
 /// Components in axes of heading h and pitch p, given as [sin h, cos h, sin p, cos p] (x along
-/// the heading, pitched up by p; y horizontal to the right), rotated to NED.
+/// the heading, pitched up by p; y horizontal to the right), rotated to NED. (Inline: the
+/// products of the sines and cosines are then shared by the rotations of one evaluation.)
+#[inline]
 pub(crate) fn rotate_to_ned(v: Vec3, [sh, ch, sp, cp]: [f64; 4]) -> Vec3 {
     let [u, vv, w] = v;
-    [u * cp * ch - vv * sh + w * sp * ch, u * cp * sh + vv * ch + w * sp * sh, -u * sp + w * cp]
+    let (cpch, cpsh, spch, spsh) = (cp * ch, cp * sh, sp * ch, sp * sh);
+    [u * cpch - vv * sh + w * spch, u * cpsh + vv * ch + w * spsh, -u * sp + w * cp]
 }
 
 /// The rail constraint applied to the inertial acceleration `a_i` of a state at position
@@ -578,8 +581,11 @@ fn run<M: Dynamics<N>, const N: usize>(inp: &RunInputs, model: M) -> Result<RunO
         f.track_qbar(&span, prev_span.as_ref(), t1, obs1.qbar_pa);
         k0 = (k1.local.alt_m, k1.vel_ned_mps);
         // The dynamic-pressure peak is refined on this span or the previous one, once: after
-        // it, no span need be kept (a copy of one every step saved).
-        prev_span = if f.qbar_peak_found { None } else { Some(span) };
+        // it, no span need be kept (a copy of one every step saved; the last one kept is not
+        // looked at again).
+        if !f.qbar_peak_found {
+            prev_span = Some(span);
+        }
         // From here on (t, y) is the end of the span; a restart replaces its derivative f0
         // (the previous span, above, keeps the one before the discontinuity).
         let (t, y) = (t1, &span.y1);

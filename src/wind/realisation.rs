@@ -149,9 +149,15 @@ pub fn axes_heading_pitch(agl_m: f64, steady_ned_mps: [f64; 3], v_rel_ned_mps: [
 /// direction takes north.
 #[must_use]
 pub fn axes_sin_cos(agl_m: f64, steady_ned_mps: [f64; 3], v_rel_ned_mps: [f64; 3]) -> [f64; 4] {
+    // One division per direction: the reciprocal of its length, then products.
     let unit = |x: f64, y: f64| {
         let h = (x * x + y * y).sqrt();
-        if h > 0.0 { (y / h, x / h, h) } else { (0.0, 1.0, 0.0) }
+        if h > 0.0 {
+            let inv = 1.0 / h;
+            (y * inv, x * inv, h)
+        } else {
+            (0.0, 1.0, 0.0)
+        }
     };
     if agl_m < LOW_ALTITUDE_AGL_M {
         let wh = (steady_ned_mps[0] * steady_ned_mps[0] + steady_ned_mps[1] * steady_ned_mps[1]).sqrt();
@@ -164,7 +170,12 @@ pub fn axes_sin_cos(agl_m: f64, steady_ned_mps: [f64; 3], v_rel_ned_mps: [f64; 3
     }
     let (sh, ch, vh) = unit(v_rel_ned_mps[0], v_rel_ned_mps[1]);
     let n = (vh * vh + v_rel_ned_mps[2] * v_rel_ned_mps[2]).sqrt();
-    let (sp, cp) = if n > 0.0 { (-v_rel_ned_mps[2] / n, vh / n) } else { (0.0, 1.0) };
+    let (sp, cp) = if n > 0.0 {
+        let inv = 1.0 / n;
+        (-v_rel_ned_mps[2] * inv, vh * inv)
+    } else {
+        (0.0, 1.0)
+    };
     [sh, ch, sp, cp]
 }
 
