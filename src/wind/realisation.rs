@@ -23,7 +23,6 @@
 use super::turbulence::{
     Exceedance, Turbulence, TurbulenceError, TurbulenceForm, TurbulenceSample, milspec, to_ned,
 };
-use std::collections::VecDeque;
 
 /// Height above ground below which mean-wind axes are used, m (1000 ft).
 pub const LOW_ALTITUDE_AGL_M: f64 = 304.8;
@@ -48,12 +47,18 @@ pub struct TurbulenceConfig {
 pub struct Realisation {
     config: TurbulenceConfig,
     generator: Turbulence,
-    first_k: u64,
-    samples: VecDeque<TurbulenceSample>,
-    capacity: usize,
-    /// The last query's time and answer, valid until the grid advances (the second and third
-    /// RK4 stages ask at the same time).
-    last: Option<(f64, TurbulenceSample)>,
+    /// 1 / `grid_dt_s`.
+    per_grid_dt: f64,
+    /// The most recent grid samples, a ring: sample k at index k & `mask`.
+    samples: Vec<TurbulenceSample>,
+    mask: u64,
+    /// Number of grid samples made: the ring holds samples `made - samples.len()` (from 0)
+    /// to `made - 1`.
+    made: u64,
+    /// The last query's time (NaN for none) and answer, valid until the grid advances (the
+    /// second and third RK4 stages ask at the same time).
+    last_t_s: f64,
+    last: TurbulenceSample,
 }
 
 impl Realisation {
@@ -68,71 +73,81 @@ impl Realisation {
         let rngs = ["turbulence:u", "turbulence:v", "turbulence:w", "turbulence:p"]
             .map(|name| crate::rng::stream(seed, run_index, name));
         let generator = Turbulence::new(config.form, config.span_m, config.grid_dt_s, rngs)?;
-        let capacity = (lookback_s / config.grid_dt_s).ceil() as usize + 4;
+        // At least the lookback and four more samples (a NaN or huge lookback gives the four).
+        let window = ((lookback_s / config.grid_dt_s).ceil() as usize).min(1 << 20) + 4;
+        let len = window.next_power_of_two();
         Ok(Realisation {
             config: *config,
             generator,
-            first_k: 0,
-            samples: VecDeque::new(),
-            capacity,
-            last: None,
+            per_grid_dt: 1.0 / config.grid_dt_s,
+            samples: vec![TurbulenceSample::default(); len],
+            mask: len as u64 - 1,
+            made: 0,
+            last_t_s: f64::NAN,
+            last: TurbulenceSample::default(),
         })
     }
 
-    fn step(&mut self, airspeed_mps: f64, agl_m: f64) {
+    /// Advances the grid until `made` samples have been made.
+    #[inline(never)]
+    fn make(&mut self, made: u64, airspeed_mps: f64, agl_m: f64) {
         let c = &self.config;
-        let params = milspec(c.form, c.w20_mps, c.exceedance, agl_m.max(0.0));
-        let s = self.generator.step(airspeed_mps, &params);
-        self.last = None;
-        self.samples.push_back(s);
-        if self.samples.len() > self.capacity {
-            self.samples.pop_front();
-            self.first_k += 1;
+        while self.made < made {
+            let params = milspec(c.form, c.w20_mps, c.exceedance, agl_m.max(0.0));
+            let s = self.generator.step(airspeed_mps, &params);
+            let i = (self.made & self.mask) as usize;
+            self.samples[i] = s;
+            self.made += 1;
         }
+        self.last_t_s = f64::NAN;
     }
 
     /// The sample at time `t_s` (model axes), advancing the filters as needed with the
     /// airspeed relative to the mean wind `airspeed_mps` and the height above ground `agl_m`.
     #[inline]
     pub fn at(&mut self, t_s: f64, airspeed_mps: f64, agl_m: f64) -> TurbulenceSample {
-        match self.last {
-            Some((t, sample)) if t == t_s => sample,
-            _ => {
-                let sample = self.interpolate(t_s, airspeed_mps, agl_m);
-                self.last = Some((t_s, sample));
-                sample
-            }
+        if t_s != self.last_t_s {
+            self.interpolate(t_s, airspeed_mps, agl_m);
         }
+        self.last
     }
 
-    /// [`at`](Self::at) without the memo of the last query.
-    fn interpolate(&mut self, t_s: f64, airspeed_mps: f64, agl_m: f64) -> TurbulenceSample {
-        let mut x = (t_s / self.config.grid_dt_s).max(0.0);
-        // A time on the grid (up to rounding) takes the grid sample itself. (x ≥ 0, so the
-        // casts truncate: x + 0.5 to the nearest grid index, x to its floor; no library calls.)
-        let nearest = (x + 0.5) as i64 as f64;
-        if (x - nearest).abs() < 1e-9 {
-            x = nearest;
+    /// [`at`](Self::at) without the memo of the last query: the answer into the memo.
+    fn interpolate(&mut self, t_s: f64, airspeed_mps: f64, agl_m: f64) {
+        let x = (t_s * self.per_grid_dt).max(0.0);
+        // Grid index and fraction; a time on the grid (up to 1e-9 of an interval) takes the grid
+        // sample itself. (x ≥ 0, so the cast truncates to the floor; no library calls. x − k is
+        // exact.)
+        let mut k = x as i64;
+        let mut f = x - k as f64;
+        if f < 1e-9 {
+            f = 0.0;
+        } else if 1.0 - f < 1e-9 {
+            k += 1;
+            f = 0.0;
         }
-        let k = x as i64 as u64;
-        while self.first_k + (self.samples.len() as u64) < k + 2 {
-            self.step(airspeed_mps, agl_m);
+        let k = k as u64;
+        if self.made < k + 2 {
+            self.make(k + 2, airspeed_mps, agl_m);
         }
-        if k < self.first_k {
-            return self.samples[0];
+        let len = self.samples.len() as u64;
+        if k + len < self.made {
+            // Older than the window: its oldest sample.
+            self.last = self.samples[(self.made & self.mask) as usize];
+            self.last_t_s = t_s;
+            return;
         }
-        let i = (k - self.first_k) as usize;
-        let (a, b) = (self.samples[i], self.samples[i + 1]);
-        let f = x - k as f64;
+        let (a, b) = (self.samples[(k & self.mask) as usize], self.samples[((k + 1) & self.mask) as usize]);
         let lerp = |p: f64, q: f64| p + f * (q - p);
-        TurbulenceSample {
+        self.last_t_s = t_s;
+        self.last = TurbulenceSample {
             u_mps: lerp(a.u_mps, b.u_mps),
             v_mps: lerp(a.v_mps, b.v_mps),
             w_mps: lerp(a.w_mps, b.w_mps),
             p_rps: lerp(a.p_rps, b.p_rps),
             q_rps: lerp(a.q_rps, b.q_rps),
             r_rps: lerp(a.r_rps, b.r_rps),
-        }
+        };
     }
 }
 
@@ -218,6 +233,28 @@ mod tests {
         // Another run index gives another realisation.
         let mut c = Realisation::new(&config(0.01), 5, 4, 0.05).unwrap();
         assert_ne!(c.at(1.0, 50.0, 100.0), b.at(1.0, 50.0, 100.0));
+    }
+
+    #[test]
+    fn the_window_answers_the_lookback_and_holds_its_oldest_sample() {
+        let mut a = Realisation::new(&config(0.01), 7, 0, 0.05).unwrap();
+        let mut b = Realisation::new(&config(0.01), 7, 0, 100.0).unwrap();
+        // b keeps every sample: the reference.
+        let grid: Vec<TurbulenceSample> =
+            (0..=1000).map(|k| b.at(f64::from(k) * 0.01, 50.0, 100.0)).collect();
+        let s = a.at(10.0, 50.0, 100.0);
+        assert_eq!(s, grid[1000]);
+        // Back inside the window (at least the lookback), on and between grid points.
+        for k in 995..1000 {
+            assert_eq!(a.at(f64::from(k) * 0.01, 50.0, 100.0), grid[k as usize], "grid point {k}");
+            let mid = a.at((f64::from(k) + 0.25) * 0.01, 50.0, 100.0);
+            let (p, q) = (grid[k as usize].u_mps, grid[k as usize + 1].u_mps);
+            assert!((mid.u_mps - (p + 0.25 * (q - p))).abs() <= 1e-12 * (1.0 + p.abs() + q.abs()));
+        }
+        // Far older than the window: its oldest sample.
+        let oldest = a.at(0.0, 50.0, 100.0);
+        assert!(grid[..1000].contains(&oldest) && oldest != grid[0]);
+        assert_eq!(a.at(0.0, 50.0, 100.0), a.at(0.5, 50.0, 100.0));
     }
 
     #[test]

@@ -116,18 +116,31 @@
 //! σ_u √(2 V Δt / L_u) for small steps. It is exact and stable at any step, so the statistics do
 //! not depend on Δt, and because the states keep unit covariance whatever r, the airspeed, σ and
 //! L (hence the altitude) may change from step to step without transients. The initial state is
-//! drawn from the stationary distribution. The Dryden filters are discretised in closed form at
-//! every step, from one exponential per distinct step length: u and p (first order), v and w
-//! (double pole: Φ = e^(−r) [[1 + r, r], [−r, 1 − r]], with the series of Q₁₁ = P(3, 2r) for
-//! small r to avoid cancellation), and the v or w filter augmented by its rate state
-//! ([`dryden_rate_step`]: Φ's rate row from two exponential integrals, Q = P − Φ P Φᵀ with the
-//! augmented stationary covariance P in closed form, for steps of at least
-//! [`RATE_CLOSED_FORM_MIN_R`] scale lengths). von Kármán, and the Dryden rate filters in
+//! drawn from the stationary distribution.
+//!
+//! The step is not exactly the distance flown: r, and the ratio ρ of a rate filter's length to
+//! its channel's, are rounded to 10 significant bits ([`quantise`], [`step_key`]: 1024 values
+//! per octave, evenly spaced within each octave), and each channel keeps the discretisation of
+//! its current rounded step, recomputing it only when the rounded value changes (as the
+//! airspeed drifts: on a quarter of the grid steps of the 122 mm benchmark flight; above
+//! 2000 ft the u, v and w steps are equal and share one exponential). The realised field is
+//! therefore that of steps up to 2⁻¹¹ = 0.049 % longer or shorter than the distance flown (at a
+//! constant airspeed, the field of a scale length up to 0.049 % off), far below the uncertainty
+//! of the models, and deterministic: a function of the airspeeds and heights met. The
+//! statistics are unchanged, each update being the exact discretisation of its own rounded
+//! step. The Dryden filters are discretised in closed form, from one exponential per rounded
+//! step: u and p (first order), v and w (double pole: Φ = e^(−r) [[1 + r, r], [−r, 1 − r]],
+//! with the series of Q₁₁ = P(3, 2r) for small r to avoid cancellation), and the v or w filter
+//! augmented by its rate state ([`dryden_rate_step`]: Φ's rate row from two exponential
+//! integrals, Q = P − Φ P Φᵀ with the augmented stationary covariance P in closed form, for
+//! steps of at least [`RATE_CLOSED_FORM_MIN_R`] scale lengths); the update then costs the
+//! normal draws and a few products per state. von Kármán, and the Dryden rate filters in
 //! shorter steps, use scaling and squaring of the Taylor series of Φ and Q (Van Loan's
 //! integral), which has no cancellation at small r and no overflow at large r; that costs
-//! thousands of operations, so its results are memoised by the step length rounded to a
-//! logarithmic grid ([`quantise`]). An exact
-//! n-state update needs n normal draws per step, so each velocity axis draws n of them
+//! thousands of operations, so its results are memoised with those of the rounded steps met
+//! before ([`Memo`]).
+//!
+//! An exact n-state update needs n normal draws per step, so each velocity axis draws n of them
 //! (Dryden: u 1, v 2, w 2; von Kármán: u 2, v 3, w 3), and the v and w axes one more for the part
 //! of r_g and q_g not explained by them — drawn even without a span, so that the velocities do
 //! not depend on whether rates are requested. p_g draws one per step from its own stream.
@@ -420,6 +433,7 @@ fn high_length_ft(form: TurbulenceForm) -> f64 {
 }
 
 /// σ of the exceedance table at `h_ft`, m/s: linear in altitude, end values held outside.
+#[inline]
 fn poe_sigma_mps(poe: Exceedance, h_ft: f64) -> f64 {
     let row = &POE_SIGMA_FTPS[poe.row()];
     if h_ft.is_nan() {
@@ -461,6 +475,7 @@ pub fn low_altitude(form: TurbulenceForm, w20_mps: f64, agl_m: f64) -> Turbulenc
 /// interpolated linearly in altitude and held at the end values outside 500..80 000 ft;
 /// L = 1750 ft (Dryden) or 2500 ft (von Kármán) in MIL-F-8785C symbols.
 #[must_use]
+#[inline]
 pub fn high_altitude(form: TurbulenceForm, poe: Exceedance, agl_m: f64) -> TurbulenceParams {
     let sigma = poe_sigma_mps(poe, agl_m / FT_M);
     let length = FT_M * high_length_ft(form);
@@ -473,6 +488,7 @@ pub fn high_altitude(form: TurbulenceForm, poe: Exceedance, agl_m: f64) -> Turbu
 /// L_u = L_v = L_w = 1000 ft + f (L_high − 1000 ft) (8785C symbols) and
 /// σ_u = σ_v = σ_w = 0.1 W20 + f (σ_table(h) − 0.1 W20). Continuous in h.
 #[must_use]
+#[inline]
 pub fn milspec(form: TurbulenceForm, w20_mps: f64, poe: Exceedance, agl_m: f64) -> TurbulenceParams {
     let h_ft = clipped_height_ft(agl_m);
     if h_ft <= LOW_TOP_FT {
@@ -802,7 +818,7 @@ impl Shape {
             a,
             b: [2f64.sqrt(), 0.0, 0.0, 0.0],
             c: [1.0, 0.0, 0.0, 0.0],
-            r_cap: 60.0,
+            r_cap: DRYDEN_R_CAP,
         }
     }
 
@@ -818,8 +834,8 @@ impl Shape {
             n: 2,
             a,
             b: [0.0, 2.0, 0.0, 0.0],
-            c: [0.5, 0.5 * SQRT_3, 0.0, 0.0],
-            r_cap: 60.0,
+            c: [DP_C[0], DP_C[1], 0.0, 0.0],
+            r_cap: DRYDEN_R_CAP,
         }
     }
 
@@ -965,11 +981,6 @@ fn double_pole_step(r: f64, em: f64) -> DoublePoleStep {
     DoublePoleStep { phi, l00, l10, l11: (q22 - l10 * l10).max(0.0).sqrt() }
 }
 
-/// Draws one standard normal.
-fn normal(rng: &mut StreamRng) -> f64 {
-    StandardNormal.sample(rng)
-}
-
 /// Discretisations computed in this run, by key (the bits of the quantised step, see
 /// [`quantise`]): the one in use and, up to [`MEMO_CAPACITY`], those met before, since the
 /// airspeed passes through the same quantised values again (on the way down from apogee the
@@ -1031,6 +1042,8 @@ struct Rate {
     started: bool,
     /// Discretisations by (r, ρ) bits.
     cache: Memo<(u64, u64), RateStep>,
+    /// The [`step_key`] of the rounded ρ of the closed-form steps and its [`RateStationary`].
+    stationary: (u64, RateStationary),
 }
 
 /// The filter `shape` augmented by the rate state, for ρ.
@@ -1056,6 +1069,9 @@ fn augmented(shape: &Shape, rho: f64) -> (usize, Matrix, Vector) {
 /// state's variance, comes from a difference of order-one terms); shorter steps use
 /// [`lti_discretise`]. Below 1e-4 scale lengths per step only at a few m/s.
 const RATE_CLOSED_FORM_MIN_R: f64 = 1e-4;
+
+/// Output weights c of the normalised double-pole filter.
+const DP_C: [f64; 2] = [0.5, 0.5 * SQRT_3];
 
 /// (cA)₀ and (cA)₁ of the normalised double-pole filter (c = [1/2, √3/2], A = [[0, 1], [−1, −2]]):
 /// the rate state is driven by ρ⁻¹ (cA z + cB ε), cB = √3.
@@ -1092,8 +1108,26 @@ fn e1_e2(x: f64, em: f64) -> (f64, f64) {
     }
 }
 
+/// What the closed-form rate step needs of ρ: 1/ρ and the stationary covariance
+/// ([`dryden_rate_stationary`]).
+#[derive(Debug, Clone, Copy)]
+struct RateStationary {
+    inv_rho: f64,
+    p: [f64; 2],
+    s: f64,
+}
+
+impl RateStationary {
+    fn new(rho: f64) -> Self {
+        let inv_rho = 1.0 / rho;
+        let (p, s) = dryden_rate_stationary(inv_rho);
+        RateStationary { inv_rho, p, s }
+    }
+}
+
 /// The closed-form joint step of the Dryden transverse filter and its rate state over r, for
-/// ρ, given e = e^(−r) and the filter's own step `z_step` (Φ_z and chol Q_z).
+/// ρ (given by its [`RateStationary`] `st`), given e = e^(−r) and the filter's own step
+/// `z_step` (Φ_z and chol Q_z).
 ///
 /// The rate row of Φ is φ = ρ⁻¹ ∫₀^r e^(−(r−s)/ρ) cA Φ_z(s) ds with cA Φ_z(s) =
 /// e^(−s) (cA + (cA₀ − cA₁) s [1, 1]), and with μ = 1/ρ − 1:
@@ -1107,10 +1141,10 @@ fn e1_e2(x: f64, em: f64) -> (f64, f64) {
 /// overflows), and Q = P − Φ P Φᵀ with P the stationary covariance
 /// ([`dryden_rate_stationary`]). The same values as [`lti_discretise`] of the augmented system
 /// ([`augmented`]) to rounding, at the cost of one exponential.
-fn dryden_rate_step(r: f64, rho: f64, e: f64, z_step: &DoublePoleStep) -> RateStep {
+fn dryden_rate_step(r: f64, st: RateStationary, e: f64, z_step: &DoublePoleStep) -> RateStep {
     let [a0, a1] = DP_CA;
     let d = a0 - a1;
-    let inv_rho = 1.0 / rho;
+    let inv_rho = st.inv_rho;
     let mu = inv_rho - 1.0;
     let (phi0, phi1, e_q) = if mu >= 0.0 {
         let x = mu * r;
@@ -1127,7 +1161,7 @@ fn dryden_rate_step(r: f64, rho: f64, e: f64, z_step: &DoublePoleStep) -> RateSt
         let common = d * r * e2;
         (k * (a0 * e1 + common), k * (a1 * e1 + common), e_q)
     };
-    let (p, s) = dryden_rate_stationary(inv_rho);
+    let (p, s) = (st.p, st.s);
     // Q_zq = p − Φ_z (φᵀ + e_q p), Q_qq = s − (|φ|² + 2 e_q φ·p + e_q² s).
     let (phi_z, l) = (&z_step.phi, z_step);
     let g = [phi0 + e_q * p[0], phi1 + e_q * p[1]];
@@ -1146,7 +1180,17 @@ fn dryden_rate_step(r: f64, rho: f64, e: f64, z_step: &DoublePoleStep) -> RateSt
 
 impl Rate {
     fn new(length_m: f64) -> Self {
-        Rate { length_m, q: 0.0, started: false, cache: Memo::new(true) }
+        let none = RateStationary { inv_rho: f64::NAN, p: [f64::NAN; 2], s: f64::NAN };
+        Rate { length_m, q: 0.0, started: false, cache: Memo::new(true), stationary: (NO_KEY, none) }
+    }
+
+    /// The [`RateStationary`] of the rounded ρ of key `rho_key`, memoised (ρ is constant above
+    /// 2000 ft).
+    fn stationary(&mut self, rho_key: u64) -> RateStationary {
+        if self.stationary.0 != rho_key {
+            self.stationary = (rho_key, RateStationary::new(key_value(rho_key)));
+        }
+        self.stationary.1
     }
 
     /// ρ for the channel's scale length `l` (8785C symbols), m.
@@ -1213,13 +1257,79 @@ impl RateStep {
     }
 }
 
-/// Rounds a positive step length (in scale lengths) or length ratio to the nearest point of
-/// a logarithmic grid of 1024 points per octave (spacing 0.068 %), so that the cached
-/// discretisation of a filter is reused while the airspeed and the scale length drift slowly.
-/// The realised field is then that of a step up to 0.034 % longer or shorter than the exact
-/// one: far below the uncertainty of the turbulence models, and deterministic.
+/// Significant bits of the mantissa kept by [`step_key`] (1024 values per octave).
+const KEY_BITS: u32 = 10;
+/// Bits of the mantissa dropped by [`step_key`].
+const KEY_SHIFT: u32 = 52 - KEY_BITS;
+
+/// The key of a positive step length (in scale lengths) or length ratio `x`: `x` rounded to
+/// [`KEY_BITS`] significant bits (to nearest, ties away from zero), as the top bits of its bit
+/// pattern. Integer operations only: adding half a unit of the last kept bit carries into the
+/// exponent where it must. The rounded value is [`key_value`] of the key, at most
+/// 2⁻¹¹ = 0.049 % (relative) from `x`; keys grow with `x`.
+#[inline(always)]
+const fn step_key(x: f64) -> u64 {
+    (x.to_bits() + (1 << (KEY_SHIFT - 1))) >> KEY_SHIFT
+}
+
+/// The value of a [`step_key`].
+#[inline(always)]
+const fn key_value(key: u64) -> f64 {
+    f64::from_bits(key << KEY_SHIFT)
+}
+
+/// A key no step has (keys of finite values are below 2¹²).
+const NO_KEY: u64 = u64::MAX;
+
+/// Rounds a positive step length (in scale lengths) or length ratio to [`KEY_BITS`]
+/// significant bits, a grid of 1024 points per octave evenly spaced within each octave
+/// (spacing 0.049 % to 0.098 %), so that the discretisation of a filter is reused while the
+/// airspeed and the scale length drift slowly. The realised field is then that of a step up to
+/// 2⁻¹¹ = 0.049 % longer or shorter than the exact one: far below the uncertainty of the
+/// turbulence models, and deterministic. Non-positive and non-finite values are kept.
 fn quantise(x: f64) -> f64 {
-    if x > 0.0 && x.is_finite() { ((x.log2() * 1024.0).round() / 1024.0).exp2() } else { x }
+    if x > 0.0 && x.is_finite() { key_value(step_key(x)) } else { x }
+}
+
+/// Step cap of the Dryden shapes (in scale lengths): e^(−60) ≈ 9e-27, the state is forgotten.
+const DRYDEN_R_CAP: f64 = 60.0;
+
+/// Steps shorter than this (in scale lengths, rounded) use the general discretisation for a
+/// Dryden rate filter: the key of [`RATE_CLOSED_FORM_MIN_R`].
+const RATE_CLOSED_FORM_MIN_KEY: u64 = step_key(RATE_CLOSED_FORM_MIN_R);
+
+/// e^(−min(r, 60)) − 1 and the [`DoublePoleStep`] of the rounded step of the last key asked
+/// for, shared by the channels whose steps are equal (above 2000 ft the three lengths are).
+#[derive(Debug, Clone, Copy)]
+struct SharedExp {
+    key: u64,
+    em: f64,
+    double_pole: Option<DoublePoleStep>,
+}
+
+impl SharedExp {
+    fn new() -> Self {
+        SharedExp { key: NO_KEY, em: f64::NAN, double_pole: None }
+    }
+
+    /// e^(−min(r, 60)) − 1 for r = [`key_value`]`(key)`.
+    #[inline]
+    fn em(&mut self, key: u64) -> f64 {
+        if self.key != key {
+            self.key = key;
+            self.em = (-key_value(key).min(DRYDEN_R_CAP)).exp_m1();
+            self.double_pole = None;
+        }
+        self.em
+    }
+
+    /// [`em`](Self::em) and [`double_pole_step`] for r = [`key_value`]`(key)` (capped at 60).
+    fn double_pole(&mut self, key: u64) -> (f64, DoublePoleStep) {
+        let em = self.em(key);
+        let s =
+            *self.double_pole.get_or_insert_with(|| double_pole_step(key_value(key).min(DRYDEN_R_CAP), em));
+        (em, s)
+    }
 }
 
 /// Discretisation of a channel.
@@ -1227,6 +1337,37 @@ fn quantise(x: f64) -> f64 {
 struct ChannelStep {
     phi: Matrix,
     l: Matrix,
+}
+
+/// The discretisation of a Dryden channel in use, in the form its update applies: for the
+/// rounded step of key `key` and (with a rate filter) the rounded ρ of key `rho_key`.
+///
+/// ```text
+/// z₀ ← φ₀₀ z₀ + φ₀₁ z₁ + l₀ η₀                       (first order: z₀ ← φ₀₀ z₀ + l₀ η₀)
+/// z₁ ← φ₁₀ z₀ + φ₁₁ z₁ + l₁ η₀ + l₂ η₁
+/// q  ← g₀ z₀ + g₁ z₁ + g₂ q + m₀ η₀ + m₁ η₁ + m₂ η₂   (the rate state, with its own η₂)
+/// ```
+#[derive(Debug, Clone, Copy)]
+struct DrydenStep {
+    key: u64,
+    rho_key: u64,
+    phi: [[f64; 2]; 2],
+    l: [f64; 3],
+    /// g: the rate row of Φ (z₀, z₁, q).
+    rate_phi: [f64; 3],
+    /// m: the rate row of chol Q (η₀, η₁, η₂).
+    rate_l: [f64; 3],
+}
+
+impl DrydenStep {
+    const UNSET: DrydenStep = DrydenStep {
+        key: NO_KEY,
+        rho_key: NO_KEY,
+        phi: [[0.0; 2]; 2],
+        l: [0.0; 3],
+        rate_phi: [0.0; 3],
+        rate_l: [0.0; 3],
+    };
 }
 
 /// One velocity component (or p): its filter, state and optional rate filter.
@@ -1238,9 +1379,17 @@ struct Channel {
     extra: bool,
     /// The extra normal of the initial draw.
     extra0: f64,
-    /// Discretisations by r bits.
+    /// General discretisations by the bits of the rounded step.
     cache: Memo<u64, ChannelStep>,
+    /// The Dryden discretisation in use.
+    dryden: DrydenStep,
     rate: Option<Rate>,
+}
+
+/// Draws one standard normal (inlined into the filter updates).
+#[inline(always)]
+fn normal(rng: &mut StreamRng) -> f64 {
+    StandardNormal.sample(rng)
 }
 
 impl Channel {
@@ -1252,7 +1401,7 @@ impl Channel {
         }
         let extra0 = if extra { normal(rng) } else { 0.0 };
         let keep_earlier = shape.kind == Kind::General;
-        Channel { shape, z, extra, extra0, cache: Memo::new(keep_earlier), rate }
+        Channel { shape, z, extra, extra0, cache: Memo::new(keep_earlier), dryden: DrydenStep::UNSET, rate }
     }
 
     /// Normalised output c·z (unit variance for the Dryden shapes).
@@ -1260,9 +1409,16 @@ impl Channel {
         (0..self.shape.n).map(|i| self.shape.c[i] * self.z[i]).sum()
     }
 
-    /// ρ of the rate filter (1 without one) for the scale length `l`, m.
-    fn rho(&self, l: f64) -> f64 {
-        self.rate.as_ref().map_or(1.0, |r| r.rho(l))
+    /// [`output`](Self::output) of a first-order shape (c = 1).
+    #[inline(always)]
+    fn output_first_order(&self) -> f64 {
+        self.z[0]
+    }
+
+    /// [`output`](Self::output) of a double-pole shape.
+    #[inline(always)]
+    fn output_double_pole(&self) -> f64 {
+        DP_C[0] * self.z[0] + DP_C[1] * self.z[1]
     }
 
     /// Starts the rate filter, if any and not yet started, for ρ.
@@ -1272,12 +1428,87 @@ impl Channel {
         }
     }
 
-    /// Advances over `r` (distance in scale lengths); `rho` is the rate filter's ρ; `em` is
-    /// e^(−min(r, r_cap)) − 1, which the Dryden shapes use (several channels may share it).
-    ///
-    /// The Dryden shapes are discretised in closed form at every step; the general (von
-    /// Kármán) ones by [`lti_discretise`] at the [`quantise`]d step, memoised.
-    fn advance(&mut self, rng: &mut StreamRng, r: f64, rho: f64, em: f64) {
+    /// Advances a first-order (Dryden u or p) channel over `r` scale lengths, at the rounded
+    /// step: one normal, and the closed form ([`first_order_step`]) recomputed only when the
+    /// rounded step changes, from the exponential of `shared`.
+    #[inline(always)]
+    fn advance_first_order(&mut self, rng: &mut StreamRng, r: f64, shared: &mut SharedExp) {
+        debug_assert!(self.shape.kind == Kind::FirstOrder && !self.extra && self.rate.is_none());
+        let eta0 = normal(rng);
+        let key = step_key(r);
+        if key != self.dryden.key {
+            let (phi, l) = first_order_step(shared.em(key));
+            self.dryden.key = key;
+            self.dryden.phi[0][0] = phi;
+            self.dryden.l[0] = l;
+        }
+        self.z[0] = self.dryden.phi[0][0] * self.z[0] + self.dryden.l[0] * eta0;
+    }
+
+    /// Advances a double-pole (Dryden v or w) channel and its rate filter over `r` scale
+    /// lengths, at the rounded step and the rounded ρ (`rho`, key `rho_key`): two normals and
+    /// the extra one, and the closed forms ([`double_pole_step`], [`dryden_rate_step`])
+    /// recomputed only when a key changes. Rate filters in steps shorter than
+    /// [`RATE_CLOSED_FORM_MIN_R`] take [`advance_general`](Self::advance_general).
+    #[inline(always)]
+    fn advance_double_pole(
+        &mut self,
+        rng: &mut StreamRng,
+        r: f64,
+        rho: f64,
+        rho_key: u64,
+        shared: &mut SharedExp,
+    ) {
+        debug_assert!(self.shape.kind == Kind::DoublePole);
+        let key = step_key(r);
+        if self.rate.is_some() && key < RATE_CLOSED_FORM_MIN_KEY {
+            self.advance_general(rng, r, rho);
+            return;
+        }
+        let eta0 = normal(rng);
+        let eta1 = normal(rng);
+        let eta2 = if self.extra { normal(rng) } else { 0.0 };
+        if key != self.dryden.key || rho_key != self.dryden.rho_key {
+            self.recompute_double_pole(key, rho_key, shared);
+        }
+        let s = &self.dryden;
+        let (z0, z1) = (self.z[0], self.z[1]);
+        if let Some(rate) = self.rate.as_mut() {
+            let (g, m) = (&s.rate_phi, &s.rate_l);
+            rate.q = g[0] * z0 + g[1] * z1 + g[2] * rate.q + m[0] * eta0 + m[1] * eta1 + m[2] * eta2;
+        }
+        self.z[0] = s.phi[0][0] * z0 + s.phi[0][1] * z1 + s.l[0] * eta0;
+        self.z[1] = s.phi[1][0] * z0 + s.phi[1][1] * z1 + s.l[1] * eta0 + s.l[2] * eta1;
+    }
+
+    /// The [`DrydenStep`] of a double-pole channel for the keys (with `rho_key` ignored
+    /// without a rate filter).
+    #[inline(never)]
+    fn recompute_double_pole(&mut self, key: u64, rho_key: u64, shared: &mut SharedExp) {
+        let r = key_value(key);
+        let (em, s) = shared.double_pole(key);
+        let mut step = DrydenStep {
+            key,
+            rho_key,
+            phi: s.phi,
+            l: [s.l00, s.l10, s.l11],
+            rate_phi: [0.0; 3],
+            rate_l: [0.0; 3],
+        };
+        if let Some(rate) = self.rate.as_mut() {
+            let e = if r <= DRYDEN_R_CAP { 1.0 + em } else { (-r).exp() };
+            let c = dryden_rate_step(r, rate.stationary(rho_key), e, &s);
+            step.rate_phi = [c.phi_row[0], c.phi_row[1], c.phi_row[2]];
+            step.rate_l = [c.l_row[0], c.l_row[1], c.l_own];
+        }
+        self.dryden = step;
+    }
+
+    /// Advances over `r` (distance in scale lengths) by the general discretisation
+    /// ([`Shape::discretise`] and, with a rate filter, [`Rate::general_step`]) at the
+    /// [`quantise`]d step and ρ (`rho` is the rate filter's ρ), memoised: von Kármán, and the
+    /// Dryden rate filters in steps shorter than [`RATE_CLOSED_FORM_MIN_R`].
+    fn advance_general(&mut self, rng: &mut StreamRng, r: f64, rho: f64) {
         let n = self.shape.n;
         let mut eta = [0.0; NMAX];
         for x in eta.iter_mut().take(n) {
@@ -1286,36 +1517,35 @@ impl Channel {
         eta[n] = if self.extra { normal(rng) } else { 0.0 };
         let z = self.z;
         let r_cap = self.shape.r_cap;
-        // The closed-form rate step loses digits of its cross-covariance to cancellation in
-        // very short steps: there the general one.
-        let general = self.shape.kind == Kind::General || (self.rate.is_some() && r < RATE_CLOSED_FORM_MIN_R);
-        if general {
-            let r = quantise(r);
-            let shape = &self.shape;
-            let step = self.cache.get(r.min(r_cap).to_bits(), || {
-                let (phi, l) = shape.discretise(r);
-                ChannelStep { phi, l }
-            });
-            if let Some(rate) = self.rate.as_mut() {
-                let c = rate.general_step(shape, r, quantise(rho), &step.l).clone();
-                rate.q = c.apply(n, rate.q, &z, &eta);
-            }
-            for i in 0..n {
-                self.z[i] = (0..n).map(|k| step.phi[i][k] * z[k] + step.l[i][k] * eta[k]).sum();
-            }
-        } else if self.shape.kind == Kind::FirstOrder {
-            let (phi, l) = first_order_step(em);
-            self.z[0] = phi * z[0] + l * eta[0];
-        } else {
-            let s = double_pole_step(r.min(r_cap), em);
-            if let Some(rate) = self.rate.as_mut() {
-                let e = if r <= r_cap { 1.0 + em } else { (-r).exp() };
-                rate.q = dryden_rate_step(r, rho, e, &s).apply(n, rate.q, &z, &eta);
-            }
-            self.z[0] = s.phi[0][0] * z[0] + s.phi[0][1] * z[1] + s.l00 * eta[0];
-            self.z[1] = s.phi[1][0] * z[0] + s.phi[1][1] * z[1] + s.l10 * eta[0] + s.l11 * eta[1];
+        let r = quantise(r);
+        let shape = &self.shape;
+        let step = self.cache.get(r.min(r_cap).to_bits(), || {
+            let (phi, l) = shape.discretise(r);
+            ChannelStep { phi, l }
+        });
+        if let Some(rate) = self.rate.as_mut() {
+            let c = rate.general_step(shape, r, quantise(rho), &step.l).clone();
+            rate.q = c.apply(n, rate.q, &z, &eta);
+        }
+        for i in 0..n {
+            self.z[i] = (0..n).map(|k| step.phi[i][k] * z[k] + step.l[i][k] * eta[k]).sum();
         }
     }
+}
+
+/// The scale lengths of the last step and what follows from them.
+#[derive(Debug, Clone, Copy)]
+struct Scales {
+    /// L_u, L_v, L_w (8785C symbols), m.
+    l: [f64; 3],
+    /// 1 / L_u, 1 / L_v, 1 / L_w, 1/m.
+    inv_l: [f64; 3],
+    /// ρ of the r_g (v) and q_g (w) rate filters (1 without a span).
+    rho: [f64; 2],
+    /// Their [`step_key`]s.
+    rho_key: [u64; 2],
+    /// σ_p / σ_w = [`sigma_p_coefficient`] / (L_w^(1/3) b^(2/3)) (NaN without a span), 1/m.
+    sigma_p_per_sigma_w: f64,
 }
 
 /// A continuous-turbulence generator: the stateful shaping filters of one run, advanced on a
@@ -1332,8 +1562,15 @@ pub struct Turbulence {
     p: Channel,
     /// [`sigma_p_coefficient`] / (b²)^(1/3) (NaN without a span).
     sigma_p_per_span: f64,
-    /// The last L_w (8785C, m) and its cube root.
-    cbrt_l_w: (f64, f64),
+    /// π / (4 b): the p filter's steps per metre (NaN without a span).
+    p_per_m: f64,
+    /// The scale lengths of the last step (NaN before the first).
+    scales: Scales,
+    /// Whether the rate filters have been started (at the first step).
+    started: bool,
+    /// The exponential of the u, v and w steps, and that of the p steps.
+    exp_uvw: SharedExp,
+    exp_p: SharedExp,
 }
 
 /// √0.1 π (π/4)^(1/6): σ_p = this σ_w / (L_w^(1/3) b^(2/3)) (8785C L_w).
@@ -1374,6 +1611,7 @@ impl Turbulence {
         let w = Channel::new(Shape::transverse(form), rw, true, rate(4.0));
         let p = Channel::new(Shape::first_order(), rp, false, None);
         let sigma_p_per_span = span_m.map_or(f64::NAN, |b| sigma_p_coefficient() / (b * b).cbrt());
+        let nan = f64::NAN;
         Ok(Turbulence {
             form,
             span_m,
@@ -1384,7 +1622,17 @@ impl Turbulence {
             w,
             p,
             sigma_p_per_span,
-            cbrt_l_w: (f64::NAN, f64::NAN),
+            p_per_m: span_m.map_or(f64::NAN, |b| PI / (4.0 * b)),
+            scales: Scales {
+                l: [nan; 3],
+                inv_l: [nan; 3],
+                rho: [nan; 2],
+                rho_key: [NO_KEY; 2],
+                sigma_p_per_sigma_w: nan,
+            },
+            started: false,
+            exp_uvw: SharedExp::new(),
+            exp_p: SharedExp::new(),
         })
     }
 
@@ -1406,6 +1654,20 @@ impl Turbulence {
         self.grid_dt_s
     }
 
+    /// The [`Scales`] of the 8785C lengths `l`.
+    #[inline(never)]
+    fn scales(&self, l: [f64; 3]) -> Scales {
+        let rho_of = |c: &Channel, l: f64| c.rate.as_ref().map_or(1.0, |r| r.rho(l));
+        let rho = [rho_of(&self.v, l[1]), rho_of(&self.w, l[2])];
+        Scales {
+            l,
+            inv_l: l.map(|x| 1.0 / x),
+            rho,
+            rho_key: rho.map(step_key),
+            sigma_p_per_sigma_w: self.sigma_p_per_span / l[2].cbrt(),
+        }
+    }
+
     /// Advances the field by one grid interval at the airspeed `airspeed_mps` (m/s, relative to
     /// the mean wind, e.g. at the start of the interval), i.e. over the distance
     /// V · `grid_dt_s`, with the parameters `params` (in the symbols of the generator's form;
@@ -1415,40 +1677,50 @@ impl Turbulence {
     /// `params` must be valid ([`TurbulenceParams::validate`]; checked in debug builds).
     pub fn step(&mut self, airspeed_mps: f64, params: &TurbulenceParams) -> TurbulenceSample {
         debug_assert!(params.validate().is_ok(), "invalid turbulence parameters {params:?}");
-        let [l_u, l_v, l_w] = params.lengths_8785c(self.form);
-        let (rho_r, rho_q) = (self.v.rho(l_v), self.w.rho(l_w));
-        self.v.start_rate(rho_r);
-        self.w.start_rate(rho_q);
+        let l = params.lengths_8785c(self.form);
+        if l != self.scales.l {
+            self.scales = self.scales(l);
+        }
+        let sc = &self.scales;
+        if !self.started {
+            self.v.start_rate(sc.rho[0]);
+            self.w.start_rate(sc.rho[1]);
+            self.started = true;
+        }
         let ds = if airspeed_mps > 0.0 { airspeed_mps * self.grid_dt_s } else { 0.0 };
         if ds > 0.0 {
             let [ru, rv, rw, rp] = &mut self.rngs;
-            let (r_u, r_v, r_w) = (ds / l_u, ds / l_v, ds / l_w);
-            // e^(−r) − 1 of the Dryden steps; above 2000 ft the three lengths are equal.
-            let em_u = (-r_u.min(self.u.shape.r_cap)).exp_m1();
-            let em_v = if r_v == r_u { em_u } else { (-r_v.min(self.v.shape.r_cap)).exp_m1() };
-            let em_w = if r_w == r_v { em_v } else { (-r_w.min(self.w.shape.r_cap)).exp_m1() };
-            self.u.advance(ru, r_u, 1.0, em_u);
-            self.v.advance(rv, r_v, rho_r, em_v);
-            self.w.advance(rw, r_w, rho_q, em_w);
-            if let Some(b) = self.span_m {
-                let r_p = ds * PI / (4.0 * b);
-                self.p.advance(rp, r_p, 1.0, (-r_p.min(self.p.shape.r_cap)).exp_m1());
+            let [r_u, r_v, r_w] = [ds * sc.inv_l[0], ds * sc.inv_l[1], ds * sc.inv_l[2]];
+            if self.form == TurbulenceForm::VonKarman {
+                self.u.advance_general(ru, r_u, 1.0);
+                self.v.advance_general(rv, r_v, sc.rho[0]);
+                self.w.advance_general(rw, r_w, sc.rho[1]);
+            } else {
+                let rho_r = key_value(sc.rho_key[0]);
+                let rho_q = key_value(sc.rho_key[1]);
+                self.u.advance_first_order(ru, r_u, &mut self.exp_uvw);
+                self.v.advance_double_pole(rv, r_v, rho_r, sc.rho_key[0], &mut self.exp_uvw);
+                self.w.advance_double_pole(rw, r_w, rho_q, sc.rho_key[1], &mut self.exp_uvw);
+            }
+            if self.span_m.is_some() {
+                self.p.advance_first_order(rp, ds * self.p_per_m, &mut self.exp_p);
             }
         }
+        let (y_u, y_v, y_w) = if self.form == TurbulenceForm::VonKarman {
+            (self.u.output(), self.v.output(), self.w.output())
+        } else {
+            (self.u.output_first_order(), self.v.output_double_pole(), self.w.output_double_pole())
+        };
         let mut sample = TurbulenceSample {
-            u_mps: params.sigma_u_mps * self.u.output(),
-            v_mps: params.sigma_v_mps * self.v.output(),
-            w_mps: params.sigma_w_mps * self.w.output(),
+            u_mps: params.sigma_u_mps * y_u,
+            v_mps: params.sigma_v_mps * y_v,
+            w_mps: params.sigma_w_mps * y_w,
             ..TurbulenceSample::default()
         };
         if self.span_m.is_some() {
-            if self.cbrt_l_w.0 != l_w {
-                self.cbrt_l_w = (l_w, l_w.cbrt());
-            }
-            let sigma_p = self.sigma_p_per_span * params.sigma_w_mps / self.cbrt_l_w.1;
-            sample.p_rps = sigma_p * self.p.output();
-            sample.q_rps = -params.sigma_w_mps / l_w * self.w.rate.as_ref().map_or(0.0, |r| r.q);
-            sample.r_rps = params.sigma_v_mps / l_v * self.v.rate.as_ref().map_or(0.0, |r| r.q);
+            sample.p_rps = sc.sigma_p_per_sigma_w * params.sigma_w_mps * self.p.output_first_order();
+            sample.q_rps = -params.sigma_w_mps * sc.inv_l[2] * self.w.rate.as_ref().map_or(0.0, |r| r.q);
+            sample.r_rps = params.sigma_v_mps * sc.inv_l[1] * self.v.rate.as_ref().map_or(0.0, |r| r.q);
         }
         sample
     }
@@ -2027,7 +2299,12 @@ mod tests {
                     let mut rate = Rate::new(f64::NAN); // the length only sets ρ, given here
                     let (phi_z, l_z) = shape.discretise(r);
                     let c = if shape.kind == Kind::DoublePole && r >= RATE_CLOSED_FORM_MIN_R {
-                        dryden_rate_step(r, rho, (-r).exp(), &double_pole_step(r, (-r).exp_m1()))
+                        dryden_rate_step(
+                            r,
+                            RateStationary::new(rho),
+                            (-r).exp(),
+                            &double_pole_step(r, (-r).exp_m1()),
+                        )
                     } else {
                         rate.general_step(shape, r, rho, &l_z).clone()
                     };
@@ -2076,7 +2353,12 @@ mod tests {
                 [RATE_CLOSED_FORM_MIN_R, 3e-4, 0.003, 0.05, 0.3, 0.49 * rho, 0.51 * rho, 2.0, 20.0, 300.0]
             {
                 let l_z = shape.discretise(r).1;
-                let c = dryden_rate_step(r, rho, (-r).exp(), &double_pole_step(r, (-r).exp_m1()));
+                let c = dryden_rate_step(
+                    r,
+                    RateStationary::new(rho),
+                    (-r).exp(),
+                    &double_pole_step(r, (-r).exp_m1()),
+                );
                 let (phi, q) = lti_discretise(m, &a, &b, r);
                 for (j, (got, want)) in c.phi_row.iter().zip(&phi[2]).take(m).enumerate() {
                     let tol = 1e-12 * (1.0 + want.abs()).max(scale * 1e-3);
@@ -2529,6 +2811,60 @@ mod tests {
         let mut c = generator(form, Some(8.0), 0.05, 82, 0);
         let s = c.step(0.0, &p);
         assert!(s.q_rps != 0.0 && s.r_rps != 0.0 && s.p_rps != 0.0);
+    }
+
+    #[test]
+    fn rounded_steps_are_within_half_a_unit_of_ten_bits() {
+        let mut prev = 0;
+        for k in 0..200_000 {
+            let x = 1e-7 * 1.0002f64.powi(k);
+            let key = step_key(x);
+            let q = key_value(key);
+            assert!(((q - x) / x).abs() <= 2f64.powi(-11), "{x} -> {q}");
+            assert!(key >= prev, "keys grow with x");
+            prev = key;
+            assert_eq!(step_key(q), key, "rounding a rounded value keeps it");
+            assert_eq!(quantise(x), q);
+        }
+        // Carry into the exponent, and values kept as they are.
+        assert_eq!(quantise(2.0 - 1e-6), 2.0);
+        for x in [0.0, -1.0, f64::INFINITY, f64::NAN] {
+            assert!(quantise(x) == x || x.is_nan() && quantise(x).is_nan());
+        }
+    }
+
+    /// Forgets every memoised discretisation (the next step recomputes them all).
+    fn forget(t: &mut Turbulence) {
+        for c in [&mut t.u, &mut t.v, &mut t.w, &mut t.p] {
+            c.dryden = DrydenStep::UNSET;
+            c.cache = Memo::new(c.shape.kind == Kind::General);
+            if let Some(r) = c.rate.as_mut() {
+                r.stationary.0 = NO_KEY;
+                r.cache = Memo::new(true);
+            }
+        }
+        (t.exp_uvw, t.exp_p) = (SharedExp::new(), SharedExp::new());
+        t.scales.l = [f64::NAN; 3];
+    }
+
+    #[test]
+    fn memoised_discretisations_change_nothing() {
+        // Through every altitude band, with the airspeed drifting (keys kept and changed) and
+        // jumping to a few m/s (the general rate step): the same samples as a generator that
+        // recomputes every discretisation at every step.
+        for form in [TurbulenceForm::Dryden8785C, TurbulenceForm::Dryden1797, TurbulenceForm::VonKarman] {
+            let mut a = generator(form, Some(0.5), 0.01, 95, 0);
+            let mut b = generator(form, Some(0.5), 0.01, 95, 0);
+            for k in 0..20_000 {
+                let kf = f64::from(k);
+                let v = if k % 3000 < 50 { 0.5 } else { 250.0 - 0.01 * kf + 0.3 * (0.05 * kf).sin() };
+                let h = if k < 10_000 { 1.0 + 0.08 * kf } else { 800.0 - 0.03 * (kf - 10_000.0) };
+                let p = milspec(form, 15.0, Exceedance::P1em3, h);
+                let sa = a.step(v, &p);
+                forget(&mut b);
+                assert_eq!(sa, b.step(v, &p), "{form:?} step {k}");
+            }
+        }
     }
 
     #[test]
