@@ -177,7 +177,7 @@ pub fn air_motion(
     }
     let mut rates = None;
     if let Some(turb) = turbulence {
-        let s = turb.at(t, norm(v_rel), agl_m);
+        let s = turb.at_with(t, || norm(v_rel), agl_m);
         let axes = axes_sin_cos(agl_m, steady, v_rel);
         w = add(w, rotate_to_ned([s.u_mps, s.v_mps, s.w_mps], axes));
         if has_rates(&s) {

@@ -106,6 +106,13 @@ impl Realisation {
     /// airspeed relative to the mean wind `airspeed_mps` and the height above ground `agl_m`.
     #[inline]
     pub fn at(&mut self, t_s: f64, airspeed_mps: f64, agl_m: f64) -> TurbulenceSample {
+        self.at_with(t_s, || airspeed_mps, agl_m)
+    }
+
+    /// [`at`](Self::at) with the airspeed computed by `airspeed_mps` only where the filters
+    /// advance (the derivative evaluations, most of which need no new grid point).
+    #[inline]
+    pub fn at_with(&mut self, t_s: f64, airspeed_mps: impl FnOnce() -> f64, agl_m: f64) -> TurbulenceSample {
         if t_s != self.last_t_s {
             self.interpolate(t_s, airspeed_mps, agl_m);
         }
@@ -113,7 +120,7 @@ impl Realisation {
     }
 
     /// [`at`](Self::at) without the memo of the last query: the answer into the memo.
-    fn interpolate(&mut self, t_s: f64, airspeed_mps: f64, agl_m: f64) {
+    fn interpolate(&mut self, t_s: f64, airspeed_mps: impl FnOnce() -> f64, agl_m: f64) {
         let x = (t_s * self.per_grid_dt).max(0.0);
         // Grid index and fraction; a time on the grid (up to 1e-9 of an interval) takes the grid
         // sample itself. (x ≥ 0, so the cast truncates to the floor; no library calls. x − k is
@@ -128,7 +135,7 @@ impl Realisation {
         }
         let k = k as u64;
         if self.made < k + 2 {
-            self.make(k + 2, airspeed_mps, agl_m);
+            self.make(k + 2, airspeed_mps(), agl_m);
         }
         let len = self.samples.len() as u64;
         if k + len < self.made {
