@@ -286,7 +286,8 @@ impl Axisymmetric {
         let c_yaw = -cm_alpha * eta_y + damping * r * k + c.cm_delta * yaw;
 
         let qs = flow.qbar_pa * self.ref_area_m2;
-        let f = qs / speed;
+        // q S / V without the division: q = rho V² / 2.
+        let f = 0.5 * air.rho_kgpm3 * speed * self.ref_area_m2;
         let qsd = qs * self.ref_length_m;
         Loads {
             force_body_n: [

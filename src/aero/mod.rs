@@ -148,8 +148,8 @@ fn total_alpha([u, v, w]: Vec3) -> f64 {
 }
 
 /// Terms of the series of atan(t) / t in [`total_alpha_and_ratio`]: for t ≤ 1/16 the first
-/// omitted one, t¹⁸ / 19, is below 1e-22.
-const ATAN_SERIES_TERMS: usize = 9;
+/// omitted one, t¹⁴ / 15, is below 1e-18 (of a sum near 1: under 1 % of an ulp).
+const ATAN_SERIES_TERMS: usize = 7;
 
 /// The total angle of attack α_t = atan2(c, u) of the axial velocity `u` and the crossflow
 /// `c` = √(v² + w²) ≥ 0, and α_t / c (0 when c = 0; the factor that turns v and w into the

@@ -51,10 +51,9 @@ const LAYERS: [(f64, f64, f64, f64); 8] = [
     (84_852.0, 0.0, 186.946, 0.373_383_6),
 ];
 
-/// The constant of each layer's pressure equation: R T_b for an isothermal layer (the
-/// divisor of -g0 dh in the exponent), g0 / (R lapse) for a gradient layer (the exponent of
-/// T_b / T). Evaluated at compile time with the operations the equations would repeat at
-/// every call, so the values are the same.
+/// The constant of each layer's pressure equation: -g0 / (R T_b) for an isothermal layer (the
+/// factor of dh in the exponent, p = p_b exp(-g0 dh / (R T_b))), g0 / (R lapse) for a gradient
+/// layer (the exponent c of p = p_b (T_b / T)^c). Evaluated at compile time.
 const LAYER_CONSTANTS: [f64; 8] = layer_constants();
 
 const fn layer_constants() -> [f64; 8] {
@@ -62,7 +61,11 @@ const fn layer_constants() -> [f64; 8] {
     let mut i = 0;
     while i < LAYERS.len() {
         let (_, lapse, tb, _) = LAYERS[i];
-        c[i] = if lapse == 0.0 { R_AIR_J_PER_KG_K * tb } else { G0_MPS2 / (R_AIR_J_PER_KG_K * lapse) };
+        c[i] = if lapse == 0.0 {
+            -G0_MPS2 / (R_AIR_J_PER_KG_K * tb)
+        } else {
+            G0_MPS2 / (R_AIR_J_PER_KG_K * lapse)
+        };
         i += 1;
     }
     c
@@ -109,10 +112,12 @@ impl Us1976 {
         let c = LAYER_CONSTANTS[b];
         let dh = h - hb;
         if lapse == 0.0 {
-            (tb, pb * (-G0_MPS2 * dh / c).exp())
+            (tb, pb * (c * dh).exp())
         } else {
+            // (T_b / T)^c as exp(c ln(T_b / T)): within a few ulp of `powf` (|c ln| < 3 in
+            // the layers below 86 km) at about half its cost.
             let t = tb + lapse * dh;
-            (t, pb * (tb / t).powf(c))
+            (t, pb * (c * (tb / t).ln()).exp())
         }
     }
 

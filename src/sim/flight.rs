@@ -295,6 +295,7 @@ impl<M: Dynamics<N>, const N: usize> Flight<'_, M, N> {
         }
     }
 
+    #[inline]
     fn update(&mut self, t: f64, y: &[f64; N], k: &Kin, obs: &Obs) {
         let m = &mut self.max;
         m.speed_sq_m2ps2 = m.speed_sq_m2ps2.max(dot(k.vel_ned_mps, k.vel_ned_mps));

@@ -29,6 +29,8 @@
 //! u_T (pitch and yaw misalignment angles) and the offset r_T (the point of application).
 //! Mass, CG and inertia are interpolated linearly between full and empty in the delivered
 //! impulse fraction f(t) (so dI/dt = (I_empty - I_full) df/dt, df/dt = T / total impulse).
+//! When neither tensor has products of inertia (a body of revolution), I w and I⁻¹ M are taken
+//! on the diagonal alone, which gives the same values as the full products.
 //!
 //! The air-relative velocity (Earth-relative velocity minus the wind, rotated to body axes)
 //! and the body rates relative to the air (w_b minus the Earth's rotation, minus the angular
@@ -71,6 +73,10 @@ pub struct RigidBody {
     coast: MassState,
     /// The run's Earth is flat (inertial axes = NED axes).
     flat_earth: bool,
+    /// The full and empty inertia tensors have no products of inertia, so neither has any
+    /// tensor in between nor its inverse: the products with them are taken on the diagonal
+    /// alone (the same values as the full products, whose other terms are zeros).
+    diagonal_inertia: bool,
     /// A fixed turbulence sample (u, v, w m/s; p, q, r rad/s in the turbulence axes) applied
     /// exactly as a realisation's sample is: the gust inputs of the linear models.
     pub(crate) gust_override: Option<[f64; 6]>,
@@ -100,6 +106,8 @@ impl RigidBody {
         let veh = &inp.vehicle;
         let coast_frac = if veh.motor.is_some() { veh.burned_fraction(f64::INFINITY) } else { 0.0 };
         let coast = MassState::at(veh, &props, (inv_full, inv_empty), coast_frac);
+        let diagonal_inertia =
+            is_diagonal(&props.inertia_full_kgm2) && is_diagonal(&props.inertia_empty_kgm2);
         Ok(RigidBody {
             turbulence,
             inertia_change: sub_m(&props.inertia_empty_kgm2, &props.inertia_full_kgm2),
@@ -108,6 +116,7 @@ impl RigidBody {
             inv_full,
             inv_empty,
             flat_earth: inp.earth.is_flat(),
+            diagonal_inertia,
             gust_override: None,
         })
     }
@@ -140,6 +149,16 @@ impl MassState {
             inv_inertia_kgm2,
         }
     }
+}
+
+fn is_diagonal(m: &Mat3) -> bool {
+    (0..3).all(|i| (0..3).all(|j| i == j || m[i][j] == 0.0))
+}
+
+/// `m v` for a diagonal `m`, or the full product.
+#[inline]
+fn mul_vec_diag(m: &Mat3, v: Vec3, diagonal: bool) -> Vec3 {
+    if diagonal { [m[0][0] * v[0], m[1][1] * v[1], m[2][2] * v[2]] } else { mul_vec(m, v) }
 }
 
 fn lerp3(a: Vec3, b: Vec3, f: f64) -> Vec3 {
@@ -253,13 +272,14 @@ impl Dynamics<N> for RigidBody {
             a = rail_constrained(&inp.earth, r, v, a, rail_dir_i(inp, &k.local));
             [0.0; 3]
         } else {
-            let iw = mul_vec(&m.inertia_kgm2, w);
+            let diagonal = self.diagonal_inertia;
+            let iw = mul_vec_diag(&m.inertia_kgm2, w, diagonal);
             let mut rhs = sub(m_cg, cross(w, iw));
             if frac_rate != 0.0 {
                 let i_dot: Mat3 = std::array::from_fn(|i| scale(self.inertia_change[i], frac_rate));
                 rhs = sub(rhs, mul_vec(&i_dot, w));
             }
-            m.inv_inertia_kgm2.as_ref().map_or([f64::NAN; 3], |inv| mul_vec(inv, rhs))
+            m.inv_inertia_kgm2.as_ref().map_or([f64::NAN; 3], |inv| mul_vec_diag(inv, rhs, diagonal))
         };
         let q_dot = quat::derivative(&q, w);
         if let Some(obs) = obs {
