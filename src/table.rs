@@ -53,7 +53,9 @@ pub fn segment_of(x: &[f64], uniform: Option<f64>, v: f64) -> usize {
     let n = x.len();
     match uniform {
         Some(inv_dx) if v.is_finite() => {
-            let mut i = (((v - x[0]) * inv_dx).max(0.0) as usize).min(n - 2);
+            // Through u32: a cheaper saturating conversion than to usize, the same index for
+            // any table shorter than 2³² points.
+            let mut i = (((v - x[0]) * inv_dx).max(0.0) as u32 as usize).min(n - 2);
             if i > 0 && x[i] > v {
                 i -= 1;
             } else if i + 2 < n && x[i + 1] <= v {

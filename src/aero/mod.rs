@@ -147,25 +147,25 @@ fn total_alpha([u, v, w]: Vec3) -> f64 {
     total_alpha_and_ratio(u, (v * v + w * w).sqrt()).0
 }
 
-/// Terms of the series of atan(t) / t in [`total_alpha_and_ratio`]: for t ≤ 1/16 the first
-/// omitted one, t¹⁴ / 15, is below 1e-18 (of a sum near 1: under 1 % of an ulp).
-const ATAN_SERIES_TERMS: usize = 7;
-
 /// The total angle of attack α_t = atan2(c, u) of the axial velocity `u` and the crossflow
 /// `c` = √(v² + w²) ≥ 0, and α_t / c (0 when c = 0; the factor that turns v and w into the
 /// components of α_t). While 0 < c ≤ u / 16 (α_t below 3.58°, where a stable projectile
-/// spends nearly all its flight) both come from the series atan(t) / t = Σₖ (−t²)ᵏ / (2k + 1),
-/// t = c / u, within an ulp of atan2 and without its cost; otherwise from atan2.
+/// spends nearly all its flight) both come from seven terms of the series
+/// atan(t) / t = Σₖ (−t²)ᵏ / (2k + 1), t = c / u (for t ≤ 1/16 the first omitted term,
+/// t¹⁴ / 15, is below 1e-18 of a sum near 1), within an ulp of atan2 and without its cost;
+/// otherwise from atan2. The series is summed by Estrin's scheme, which halves the chain of
+/// dependent operations of Horner's.
 #[inline]
 #[must_use]
 pub fn total_alpha_and_ratio(u: f64, c: f64) -> (f64, f64) {
     if c > 0.0 && c <= 0.0625 * u {
         let t = c / u;
-        let t2 = t * t;
-        let mut s = 1.0 / (2 * ATAN_SERIES_TERMS - 1) as f64;
-        for k in (0..ATAN_SERIES_TERMS - 1).rev() {
-            s = 1.0 / (2 * k + 1) as f64 - t2 * s;
-        }
+        let z = t * t;
+        let z2 = z * z;
+        let z4 = z2 * z2;
+        let s = (1.0 - z * (1.0 / 3.0))
+            + z2 * (1.0 / 5.0 - z * (1.0 / 7.0))
+            + z4 * ((1.0 / 9.0 - z * (1.0 / 11.0)) + z2 * (1.0 / 13.0));
         (t * s, s / u)
     } else {
         let a = c.atan2(u);

@@ -14,6 +14,11 @@
 //! linearly; 1 below 80 km). As in the standard, pressure, density and speed of sound follow
 //! from T_M, and the reported temperature and the viscosity use the kinetic temperature.
 //!
+//! Pressure below the last layer's base (84 852 m') is carried from anchors every 25 m' of
+//! geopotential altitude, computed once by the layer equations, by the series of the layer
+//! equation in the distance from the anchor (see `Anchors`): the layer equation's value to
+//! within a few ulp, without an `exp` and a `ln` at every call.
+//!
 //! Outside the model range: below the sea-level base the first layer's lapse rate continues
 //! (as ISO 2533 does down to -2 km); above 86 km the atmosphere is continued as isothermal at
 //! the 86 km temperature, a documented approximation (density there is below 7e-6 kg/m³).
@@ -71,6 +76,109 @@ const fn layer_constants() -> [f64; 8] {
     c
 }
 
+/// The pressure equation of layer `b` at `dh` m' above its base: p_b exp(-g0 dh / (R T_b))
+/// for an isothermal layer, p_b (T_b / T)^c with c = g0 / (R lapse) for a gradient layer.
+fn layer_pressure_pa(b: usize, dh: f64) -> f64 {
+    let (_, lapse, tb, pb) = LAYERS[b];
+    let c = LAYER_CONSTANTS[b];
+    if lapse == 0.0 {
+        pb * (c * dh).exp()
+    } else {
+        // (T_b / T)^c = exp(-c ln(1 + lapse dh / T_b)): `powf` of the rounded ratio T_b / T
+        // would carry its rounding error times c (up to 34) into the result; ln_1p of the
+        // small term keeps the error to a few ulp (|c ln| < 3 below 86 km).
+        pb * (-c * (lapse * dh / tb).ln_1p()).exp()
+    }
+}
+
+/// Spacing of the pressure anchors, m' (a divisor of every layer thickness below 71 km').
+const ANCHOR_SPACING_M: f64 = 25.0;
+
+/// Degree of the series that carries the pressure from an anchor to the altitude.
+const SERIES_DEGREE: usize = 6;
+
+/// The series coefficients a_k of each layer, p = p_j Σ a_k x^k: 1 / k! for an isothermal
+/// layer (x = -g0 δ / (R T_b), the series of exp), the binomial coefficients of (1 + x)^(-c)
+/// for a gradient layer (x = lapse δ / T_j). Evaluated at compile time.
+const LAYER_SERIES: [[f64; SERIES_DEGREE + 1]; 8] = layer_series();
+
+const fn layer_series() -> [[f64; SERIES_DEGREE + 1]; 8] {
+    let mut a = [[0.0; SERIES_DEGREE + 1]; 8];
+    let mut b = 0;
+    while b < LAYERS.len() {
+        let isothermal = LAYERS[b].1 == 0.0;
+        let c = LAYER_CONSTANTS[b];
+        a[b][0] = 1.0;
+        let mut k = 1;
+        while k <= SERIES_DEGREE {
+            let kf = k as f64;
+            a[b][k] = if isothermal { a[b][k - 1] / kf } else { a[b][k - 1] * (-c - (kf - 1.0)) / kf };
+            k += 1;
+        }
+        b += 1;
+    }
+    a
+}
+
+/// The standard pressure at every [`ANCHOR_SPACING_M`] of geopotential altitude from 0 to the
+/// base of the last layer (84 852 m'), by the layer equations, and the pressure between
+/// anchors by the series of the layer equation in the distance δ from the anchor below:
+/// exp(x) = Σ x^k / k! (isothermal, x = -g0 δ / (R T_b)) or (1 + x)^(-c) = Σ C(-c, k) x^k
+/// (gradient, x = lapse δ / T_j). Within 25 m', |x| < 4e-3 (isothermal) and 8e-4 (gradient),
+/// so the first omitted term of the degree-6 series is below 1e-20 of the pressure
+/// in every layer: the value is that of the layer equation to within a few ulp (tested), at about a
+/// third of the cost of its `exp` and `ln`.
+struct Anchors {
+    /// Per anchor: the pressure (Pa) and the factor of δ in x.
+    anchors: Vec<(f64, f64)>,
+    /// Per layer: the index of its first anchor and its number of anchors (0 for the last).
+    layers: [(usize, usize); 8],
+}
+
+/// Built once, on first use, from the layer equations (a pure function of the constants above).
+static ANCHORS: std::sync::LazyLock<Anchors> = std::sync::LazyLock::new(Anchors::new);
+
+impl Anchors {
+    fn new() -> Self {
+        let mut anchors = Vec::new();
+        let mut layers = [(0, 0); 8];
+        for b in 0..LAYERS.len() - 1 {
+            let (hb, lapse, tb, _) = LAYERS[b];
+            let thickness = LAYERS[b + 1].0 - hb;
+            let count = (thickness / ANCHOR_SPACING_M).ceil() as usize;
+            layers[b] = (anchors.len(), count);
+            for j in 0..count {
+                let dh = j as f64 * ANCHOR_SPACING_M;
+                let rate = if lapse == 0.0 { LAYER_CONSTANTS[b] } else { lapse / (tb + lapse * dh) };
+                anchors.push((layer_pressure_pa(b, dh), rate));
+            }
+        }
+        layers[LAYERS.len() - 1] = (anchors.len(), 0);
+        Anchors { anchors, layers }
+    }
+
+    /// The pressure at `dh` m' above the base of layer `b`, or `None` where there are no
+    /// anchors (below sea level, in the last layer, for NaN).
+    #[inline]
+    fn pressure_pa(&self, b: usize, dh: f64) -> Option<f64> {
+        let (first, count) = self.layers[b];
+        if dh.is_nan() || dh < 0.0 || count == 0 {
+            return None;
+        }
+        // dh < the layer's thickness, so the cast is exact; `min` guards the rounding of the
+        // product at the layer's top.
+        let j = ((dh * (1.0 / ANCHOR_SPACING_M)) as u32 as usize).min(count - 1);
+        let (p_j, rate) = self.anchors[first + j];
+        let x = rate * (dh - j as f64 * ANCHOR_SPACING_M);
+        let a = &LAYER_SERIES[b];
+        // Estrin's scheme: a shorter chain of dependent operations than Horner's.
+        let x2 = x * x;
+        let x4 = x2 * x2;
+        let s = (a[0] + a[1] * x) + x2 * (a[2] + a[3] * x) + x4 * (a[4] + a[5] * x + a[6] * x2);
+        Some(p_j * s)
+    }
+}
+
 /// Air properties at one point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AirState {
@@ -108,16 +216,12 @@ impl Us1976 {
         // The last layer whose base is at or below h (the first layer below its base and for
         // NaN), searched from the ground up, where flights spend their time.
         let b = LAYERS.iter().take_while(|l| h >= l.0).count().saturating_sub(1);
-        let (hb, lapse, tb, pb) = LAYERS[b];
-        let c = LAYER_CONSTANTS[b];
+        let (hb, lapse, tb, _) = LAYERS[b];
         let dh = h - hb;
-        if lapse == 0.0 {
-            (tb, pb * (c * dh).exp())
-        } else {
-            // (T_b / T)^c as exp(c ln(T_b / T)): within a few ulp of `powf` (|c ln| < 3 in
-            // the layers below 86 km) at about half its cost.
-            let t = tb + lapse * dh;
-            (t, pb * (c * (tb / t).ln()).exp())
+        let t = if lapse == 0.0 { tb } else { tb + lapse * dh };
+        match ANCHORS.pressure_pa(b, dh) {
+            Some(p) => (t, p),
+            None => (t, layer_pressure_pa(b, dh)),
         }
     }
 
@@ -302,6 +406,33 @@ mod tests {
         }
         let s0 = Us1976::STANDARD.at(0.0);
         assert!(rel(s0.viscosity_pa_s, 1.7894e-5) < 1e-4);
+    }
+
+    #[test]
+    fn anchored_pressure_is_the_layer_equation_to_a_few_ulp() {
+        // Every 0.37 m' from below sea level to above the last anchor, and around each anchor
+        // and layer base, against the layer equation evaluated directly.
+        let mut worst = 0.0_f64;
+        let mut check = |h: f64| {
+            let b = LAYERS.iter().take_while(|l| h >= l.0).count().saturating_sub(1);
+            let dh = h - LAYERS[b].0;
+            let direct = layer_pressure_pa(b, dh);
+            let p = Us1976::standard_t_p(h).1;
+            worst = worst.max(rel(p, direct) / f64::EPSILON);
+        };
+        for i in 0..250_000 {
+            check(-500.0 + 0.37 * f64::from(i));
+        }
+        for l in &LAYERS {
+            for k in -40..40 {
+                check(l.0 + f64::from(k) * 12.5 + 1e-9);
+                check(l.0 + f64::from(k) * 12.5 - 1e-9);
+            }
+        }
+        // 5.7 ulp seen (layer 5, where |c ln(T_b / T)| approaches 3).
+        assert!(worst < 8.0, "worst difference {worst} ulp");
+        assert!(Us1976::standard_t_p(f64::NAN).1.is_nan());
+        assert_eq!(Us1976::standard_t_p(f64::INFINITY).1, 0.0);
     }
 
     #[test]
