@@ -11,10 +11,15 @@
 //! p l / (2 V) (l the reference length of that axis); control deflections are in degrees at this
 //! edge (`_deg`), throttle is a fraction 0..1.
 //!
-//! [`AeroSpec`] is internally tagged by `model` (`none`, `axisymmetric`, `aircraft`), and a
-//! coefficient or control value is either a number or a table (untagged). Serde buffers such
-//! enums, so a YAML error inside `vehicle.aero` reports the line of the `aero` mapping, not of
-//! the offending key (the message still names the key).
+//! [`AeroSpec`] and [`PropulsionSpec`] are tagged by `model` (`none`, `axisymmetric`,
+//! `aircraft`; the propulsion models), and a coefficient or control value is either a number or
+//! a table. Serde's derived internally tagged and untagged enums buffer their input, which
+//! loses the YAML location of an error inside them; these enums deserialize by hand instead
+//! (the visitors at the end of this file), without buffering: a number, list or mapping is told
+//! apart by its kind, and the tagged mapping is read straight into its variant when `model` is
+//! its first key. Then an error inside `vehicle.aero` reports the line and column of the
+//! offending key or value. A mapping whose `model` comes later is buffered (as a JSON value)
+//! and its errors carry no location (the message says so and names the key or value).
 
 use serde::{Deserialize, Serialize};
 
@@ -32,7 +37,7 @@ fn is_zero(v: &f64) -> bool {
 /// aero:
 ///   model: none          # no aerodynamic force or moment (NESC case 02)
 /// ```
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "model", rename_all = "snake_case")]
 pub enum AeroSpec {
     /// No aerodynamic force or moment.
@@ -50,7 +55,7 @@ pub struct NoAeroSpec {}
 
 /// A coefficient: one number at every Mach number, or one value per entry of the model's
 /// `mach` grid.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum MachCoefSpec {
     /// The same value at every Mach number.
@@ -377,7 +382,7 @@ pub struct DragPolarSpec {
 ///               no_load_current_a: 1.5, c_t: [0.09357, -0.06044, -0.1079],
 ///               c_q: [0.005230, 0.004970, -0.01664] }
 /// ```
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "model", rename_all = "snake_case")]
 pub enum PropulsionSpec {
     /// Beard and McLain's simple propeller (eqs. 4.17-4.18):
@@ -482,7 +487,7 @@ pub struct ControlsSpec {
 }
 
 /// One control: fixed, or a time schedule.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum ControlValueSpec {
     /// The same value at all times.
@@ -502,7 +507,7 @@ pub struct ScheduleSpec {
 }
 
 /// The four canard deflections: fixed, or a time schedule.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum CanardsSpec {
     /// [delta_1, delta_2, delta_3, delta_4] at all times.
@@ -521,6 +526,137 @@ pub struct CanardScheduleSpec {
     pub value: Vec<[f64; 4]>,
 }
 
+// Deserialization of the tagged and the number-or-table enums without buffering (see the
+// module documentation).
+
+use serde::de::value::{MapAccessDeserializer, SeqAccessDeserializer};
+use serde::de::{Deserializer, Error as _, MapAccess, SeqAccess, Visitor};
+use std::fmt;
+
+/// Reads a mapping tagged by `model` with `variant`, which makes the variant of the model's
+/// name from a deserializer of the mapping's other keys: straight from the YAML when `model`
+/// is the first key, else from the mapping buffered as a JSON value.
+fn tagged_map<'de, A, T>(
+    mut map: A,
+    variant: impl Fn(&str, MapAccessDeserializer<A>) -> Result<T, A::Error>,
+    buffered: impl Fn(&str, serde_json::Value) -> Result<T, serde_json::Error>,
+) -> Result<T, A::Error>
+where
+    A: MapAccess<'de>,
+{
+    let Some(first) = map.next_key::<String>()? else {
+        return Err(A::Error::missing_field("model"));
+    };
+    if first == "model" {
+        let model: String = map.next_value()?;
+        return variant(&model, MapAccessDeserializer::new(map));
+    }
+    let mut rest = serde_json::Map::new();
+    rest.insert(first, map.next_value()?);
+    while let Some((k, v)) = map.next_entry::<String, serde_json::Value>()? {
+        rest.insert(k, v);
+    }
+    match rest.remove("model") {
+        Some(serde_json::Value::String(model)) => {
+            buffered(&model, serde_json::Value::Object(rest)).map_err(|e| {
+                A::Error::custom(format!(
+                    "{e} (in the mapping of `model: {model}`, which is not its first key: with `model` \
+                     first the error's line and column are reported)"
+                ))
+            })
+        }
+        Some(other) => Err(A::Error::custom(format!("invalid type for `model`: {other}, expected a string"))),
+        None => Err(A::Error::missing_field("model")),
+    }
+}
+
+/// Implements `Deserialize` for an enum tagged by `model` whose variants each hold a struct.
+macro_rules! tagged_enum {
+    ($enum:ident, $expecting:literal, $($name:literal => $variant:ident($spec:ty)),+ $(,)?) => {
+        impl<'de> Deserialize<'de> for $enum {
+            fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                struct V;
+                impl<'de> Visitor<'de> for V {
+                    type Value = $enum;
+                    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                        f.write_str($expecting)
+                    }
+                    fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<$enum, A::Error> {
+                        const NAMES: &[&str] = &[$($name),+];
+                        fn pick<'de, E: serde::de::Error, X: Deserializer<'de, Error = E>>(
+                            model: &str,
+                            x: X,
+                        ) -> Result<$enum, E> {
+                            match model {
+                                $($name => <$spec>::deserialize(x).map($enum::$variant),)+
+                                other => Err(E::unknown_variant(other, NAMES)),
+                            }
+                        }
+                        tagged_map(map, pick, pick)
+                    }
+                }
+                d.deserialize_map(V)
+            }
+        }
+    };
+}
+
+tagged_enum!(AeroSpec, "an aerodynamic model: a mapping with `model: none`, `axisymmetric` or `aircraft`",
+    "none" => None(NoAeroSpec),
+    "axisymmetric" => Axisymmetric(AxisymmetricSpec),
+    "aircraft" => Aircraft(AircraftSpec),
+);
+
+tagged_enum!(PropulsionSpec, "a propulsion model: a mapping with `model: beard_propeller`, `motor_propeller` or `throttle_thrust`",
+    "beard_propeller" => BeardPropeller(BeardPropellerSpec),
+    "motor_propeller" => MotorPropeller(MotorPropellerSpec),
+    "throttle_thrust" => ThrottleThrust(ThrottleThrustSpec),
+);
+
+/// Implements `Deserialize` for an enum that is a number (`num`), a list (`seq`) or a mapping
+/// (`map`), told apart by the kind of the YAML value.
+macro_rules! number_or_table {
+    ($enum:ident, $expecting:literal, $(num => $num:ident,)? $(seq => $seq:ident($seq_ty:ty),)? $(map => $map:ident($map_ty:ty),)?) => {
+        impl<'de> Deserialize<'de> for $enum {
+            fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                struct V;
+                impl<'de> Visitor<'de> for V {
+                    type Value = $enum;
+                    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                        f.write_str($expecting)
+                    }
+                    $(fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<$enum, E> {
+                        Ok($enum::$num(v))
+                    }
+                    #[allow(clippy::cast_precision_loss)]
+                    fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<$enum, E> {
+                        Ok($enum::$num(v as f64))
+                    }
+                    #[allow(clippy::cast_precision_loss)]
+                    fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<$enum, E> {
+                        Ok($enum::$num(v as f64))
+                    })?
+                    $(fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<$enum, A::Error> {
+                        <$seq_ty>::deserialize(SeqAccessDeserializer::new(seq)).map($enum::$seq)
+                    })?
+                    $(fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<$enum, A::Error> {
+                        <$map_ty>::deserialize(MapAccessDeserializer::new(map)).map($enum::$map)
+                    })?
+                }
+                d.deserialize_any(V)
+            }
+        }
+    };
+}
+
+number_or_table!(MachCoefSpec, "a number or a list of numbers (one per `mach` entry)",
+    num => Const, seq => Table(Vec<f64>),);
+number_or_table!(ControlValueSpec, "a number or a schedule mapping `{ t_s: [...], value: [...] }`",
+    num => Fixed, map => Schedule(ScheduleSpec),);
+number_or_table!(CanardsSpec,
+    "four deflections `[d1, d2, d3, d4]` or a schedule mapping `{ t_s: [...], value: [...] }`",
+    seq => Fixed([f64; 4]), map => Schedule(CanardScheduleSpec),);
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -533,6 +669,46 @@ mod tests {
         let json = serde_json::to_value(s).unwrap();
         let back: AeroSpec = serde_json::from_value(json).unwrap();
         assert_eq!(&back, s);
+    }
+
+    /// (line, column) of a parse error, 1-based.
+    fn error_at(src: &str) -> (String, usize, usize) {
+        let e = parse(src).unwrap_err();
+        let l = e.location().expect("a location");
+        (e.to_string(), l.line() as usize, l.column() as usize)
+    }
+
+    #[test]
+    fn errors_inside_the_model_keep_their_line() {
+        // An unknown key, a wrong type in a Mach list, in a control schedule and in the
+        // propulsion: each reported on its own line, not at the `aero` mapping.
+        let head = "model: axisymmetric\nref_length_m: 0.122\nmach: [0.2, 0.4]\n";
+        let (m, line, _) = error_at(&format!("{head}cd0: [0.3, 0.3]\ncl_alfa_per_rad: 20\n"));
+        assert_eq!(line, 5, "{m}");
+        assert!(m.contains("cl_alfa_per_rad"), "{m}");
+        let (m, line, col) = error_at(&format!("{head}cd0: [0.3, high]\n"));
+        assert_eq!((line, col), (4, 12), "{m}");
+        let (m, line, _) =
+            error_at(&format!("{head}cd0: 0.3\ncontrols:\n  canards_deg: {{ t_s: [0, 1], valu: [] }}\n"));
+        assert_eq!(line, 6, "{m}");
+        let aircraft =
+            "model: aircraft\nref_area_m2: 0.55\npropulsion:\n  model: throttle_thrust\n  max_thrust: 10\n";
+        let (m, line, _) = error_at(aircraft);
+        assert_eq!(line, 5, "{m}");
+        let (m, _, _) = error_at("model: rocket\n");
+        assert!(m.contains("rocket") && m.contains("axisymmetric"), "{m}");
+        assert!(parse("ref_length_m: 1\n").unwrap_err().to_string().contains("model"));
+    }
+
+    #[test]
+    fn model_may_come_after_other_keys() {
+        let late =
+            parse("ref_length_m: 0.1524\ncd0: [0.1, 0.2]\nmach: [1, 2]\nmodel: axisymmetric\n").unwrap();
+        let first =
+            parse("model: axisymmetric\nref_length_m: 0.1524\ncd0: [0.1, 0.2]\nmach: [1, 2]\n").unwrap();
+        assert_eq!(late, first);
+        let e = parse("cd0: 0.1\nmodel: none\n").unwrap_err().to_string();
+        assert!(e.contains("cd0") && e.contains("not its first key"), "{e}");
     }
 
     #[test]
