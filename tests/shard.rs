@@ -208,3 +208,25 @@ fn a_compaction_interrupted_on_either_side_of_its_commit_recovers() {
         |b: &[arrow_array::RecordBatch]| arrow_select::concat::concat_batches(&b[0].schema(), b).unwrap();
     assert_eq!(all(&read_dataset(&d.join("runs"))).columns(), all(&reference).columns());
 }
+
+#[test]
+fn status_lists_the_shards_not_started() {
+    // Shard 0 of 3 alone: status shows all three shards, two of them not started, and
+    // their owned chunks add up to the campaign's.
+    let t = tempdir();
+    let c = campaign("quickstart.yaml");
+    sortie_ok(t.path(), &args(c.to_str().unwrap(), "partial", &["--shard", "0/3"]));
+    let st = status(t.path(), "partial");
+    let shards: Vec<&serde_json::Value> =
+        st["manifests"].as_array().unwrap().iter().filter(|m| !m["shard"].is_null()).collect();
+    let names: Vec<&str> = shards.iter().map(|m| m["shard"].as_str().unwrap()).collect();
+    assert_eq!(names, ["0/3", "1/3", "2/3"]);
+    let started: Vec<bool> = shards.iter().map(|m| m["started"].as_bool().unwrap()).collect();
+    assert_eq!(started, [true, false, false]);
+    assert_eq!(shards[0]["chunks_done"], shards[0]["chunks"]);
+    assert!(shards[1..].iter().all(|m| m["chunks_done"] == 0 && m["running"] == false));
+    let owned: u64 = shards.iter().map(|m| m["chunks"].as_u64().unwrap()).sum();
+    assert_eq!(owned, st["chunks"].as_u64().unwrap());
+    let text = text(&sortie_ok(t.path(), &["status", "partial"]));
+    assert!(text.contains("shard 1/3") && text.contains("not started"), "{text}");
+}

@@ -154,7 +154,13 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
                         m.shard.as_deref().unwrap_or_default(),
                         m.chunks_done,
                         m.chunks,
-                        if m.running { ", running" } else { "" }
+                        if m.running {
+                            ", running"
+                        } else if !m.started {
+                            ", not started"
+                        } else {
+                            ""
+                        }
                     );
                 }
                 println!("written    {}", s.last_written.as_deref().unwrap_or("never"));

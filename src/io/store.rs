@@ -736,6 +736,9 @@ pub struct ManifestStatus {
     pub chunks: u64,
     /// Whether its writer holds its lock now.
     pub running: bool,
+    /// Whether the manifest exists: false for a shard of a sharded campaign (of the N that
+    /// the other shards' manifests name) that has not started.
+    pub started: bool,
 }
 
 /// The state of a results directory, for `sortie status`.
@@ -765,7 +768,8 @@ pub struct Status {
     pub last_written: Option<String>,
     /// Whether a process (an unsharded run, a shard or a compaction) holds a lock now.
     pub running: bool,
-    /// Each manifest: one per shard that has run, and `manifest.jsonl`.
+    /// Each manifest: `manifest.jsonl`, and one per shard of every shard count N that a
+    /// shard's manifest names, whether that shard has started or not.
     pub manifests: Vec<ManifestStatus>,
 }
 
@@ -799,8 +803,28 @@ pub fn status(dir: &Path) -> Result<Status, IoError> {
             chunks_done: chunks.len() as u64,
             chunks: owned,
             running: run,
+            started: true,
         });
     }
+    // The shards not started yet, of each shard count that a started shard names.
+    let counts: BTreeSet<u64> =
+        manifests.iter().filter_map(|(n, _)| parse_shard_manifest(n)).map(|s| s.count).collect();
+    for s in counts.iter().flat_map(|&n| (0..n).filter_map(move |k| Shard::new(k, n))) {
+        let name = manifest_name(s);
+        if manifests.iter().all(|(n, _)| *n != name) {
+            let run = held_exclusively(&dir.join(shard_lock_name(s)));
+            running |= run;
+            per.push(ManifestStatus {
+                manifest: name,
+                shard: Some(s.to_string()),
+                chunks_done: 0,
+                chunks: plan.shard_chunks(s).count() as u64,
+                running: run,
+                started: false,
+            });
+        }
+    }
+    per.sort_by_key(|m| m.shard.as_deref().and_then(|k| Shard::parse(k).ok()).map(|s| (s.count, s.index)));
     let last_written = manifests.iter().flat_map(|(_, e)| e).map(|e| e.written_at.clone()).max();
     Ok(Status {
         name: sf.spec.name.clone(),
