@@ -14,9 +14,9 @@
 //! linearly; 1 below 80 km). As in the standard, pressure, density and speed of sound follow
 //! from T_M, and the reported temperature and the viscosity use the kinetic temperature.
 //!
-//! Pressure below the last layer's base (84 852 m') is carried from anchors every 25 m' of
-//! geopotential altitude, computed once by the layer equations, by the series of the layer
-//! equation in the distance from the anchor (see `Anchors`): the layer equation's value to
+//! Pressure below the last layer's base (84 852 m') is carried from the nearest of anchors
+//! every 25 m' of geopotential altitude, computed once by the layer equations, by the series of
+//! the layer equation in the distance from the anchor (see `Anchors`): the layer equation's value to
 //! within a few ulp, without an `exp` and a `ln` at every call.
 //!
 //! Outside the model range: below the sea-level base the first layer's lapse rate continues
@@ -95,7 +95,7 @@ fn layer_pressure_pa(b: usize, dh: f64) -> f64 {
 const ANCHOR_SPACING_M: f64 = 25.0;
 
 /// Degree of the series that carries the pressure from an anchor to the altitude.
-const SERIES_DEGREE: usize = 6;
+const SERIES_DEGREE: usize = 5;
 
 /// The series coefficients a_k of each layer, p = p_j Σ a_k x^k: 1 / k! for an isothermal
 /// layer (x = -g0 δ / (R T_b), the series of exp), the binomial coefficients of (1 + x)^(-c)
@@ -120,14 +120,20 @@ const fn layer_series() -> [[f64; SERIES_DEGREE + 1]; 8] {
     a
 }
 
-/// The standard pressure at every [`ANCHOR_SPACING_M`] of geopotential altitude from 0 to the
-/// base of the last layer (84 852 m'), by the layer equations, and the pressure between
-/// anchors by the series of the layer equation in the distance δ from the anchor below:
-/// exp(x) = Σ x^k / k! (isothermal, x = -g0 δ / (R T_b)) or (1 + x)^(-c) = Σ C(-c, k) x^k
-/// (gradient, x = lapse δ / T_j). Within 25 m', |x| < 4e-3 (isothermal) and 8e-4 (gradient),
-/// so the first omitted term of the degree-6 series is below 1e-20 of the pressure
-/// in every layer: the value is that of the layer equation to within a few ulp (tested), at about a
-/// third of the cost of its `exp` and `ln`.
+/// 1.5 × 2⁵²: y + ROUND - ROUND is y rounded to the nearest integer for 0 ≤ y < 2⁵¹, and the
+/// low bits of y + ROUND hold that integer.
+const ROUND: f64 = 6_755_399_441_055_744.0;
+
+/// The standard pressure at every [`ANCHOR_SPACING_M`] of geopotential altitude from the base
+/// of each layer to its top (the first anchor at or above it) below the last layer (84 852
+/// m'), by the layer equations, and the pressure elsewhere by the series of the layer equation
+/// in the distance δ from the nearest anchor: exp(x) = Σ x^k / k! (isothermal,
+/// x = -g0 δ / (R T_b)) or (1 + x)^(-c) = Σ C(-c, k) x^k (gradient, x = lapse δ / T_j). With
+/// |δ| ≤ 12.5 m', |x| < 2e-3 (isothermal) and 4e-4 (gradient), so the first omitted term of
+/// the degree-5 series is below 2e-19 of the pressure in every layer: the value is that of
+/// the layer equation to within a few ulp (tested). The anchor is found by rounding in
+/// floating point ([`ROUND`]), which keeps the chain from altitude to pressure short: it
+/// feeds the density, the dynamic pressure and every aerodynamic force.
 struct Anchors {
     /// Per anchor: the pressure (Pa) and the factor of δ in x.
     anchors: Vec<(f64, f64)>,
@@ -145,7 +151,7 @@ impl Anchors {
         for b in 0..LAYERS.len() - 1 {
             let (hb, lapse, tb, _) = LAYERS[b];
             let thickness = LAYERS[b + 1].0 - hb;
-            let count = (thickness / ANCHOR_SPACING_M).ceil() as usize;
+            let count = (thickness / ANCHOR_SPACING_M).ceil() as usize + 1;
             layers[b] = (anchors.len(), count);
             for j in 0..count {
                 let dh = j as f64 * ANCHOR_SPACING_M;
@@ -165,16 +171,17 @@ impl Anchors {
         if dh.is_nan() || dh < 0.0 || count == 0 {
             return None;
         }
-        // dh < the layer's thickness, so the cast is exact; `min` guards the rounding of the
-        // product at the layer's top.
-        let j = ((dh * (1.0 / ANCHOR_SPACING_M)) as u32 as usize).min(count - 1);
+        // 0 <= dh < the layer's thickness: the nearest anchor is at most the last one (`min`
+        // only guards the index).
+        let r = dh * (1.0 / ANCHOR_SPACING_M) + ROUND;
+        let j_f = r - ROUND;
+        let j = ((r.to_bits() & 0xffff_ffff) as usize).min(count - 1);
         let (p_j, rate) = self.anchors[first + j];
-        let x = rate * (dh - j as f64 * ANCHOR_SPACING_M);
+        let x = rate * (dh - j_f * ANCHOR_SPACING_M);
         let a = &LAYER_SERIES[b];
         // Estrin's scheme: a shorter chain of dependent operations than Horner's.
         let x2 = x * x;
-        let x4 = x2 * x2;
-        let s = (a[0] + a[1] * x) + x2 * (a[2] + a[3] * x) + x4 * (a[4] + a[5] * x + a[6] * x2);
+        let s = (a[0] + a[1] * x) + x2 * (a[2] + a[3] * x) + (x2 * x2) * (a[4] + a[5] * x);
         Some(p_j * s)
     }
 }
@@ -212,6 +219,7 @@ impl Us1976 {
     }
 
     /// Standard temperature (K) and pressure (Pa) at geopotential altitude `h` (m').
+    #[inline]
     fn standard_t_p(h: f64) -> (f64, f64) {
         // The last layer whose base is at or below h (the first layer below its base and for
         // NaN), searched from the ground up, where flights spend their time.
@@ -225,8 +233,17 @@ impl Us1976 {
         }
     }
 
-    /// Air properties at geometric altitude `alt_m` above mean sea level.
+    /// The density (kg/m³) and speed of sound (m/s) of [`Us1976::at`], the same values, without
+    /// its other fields (they do not depend on the molecular-weight ratio above 80 km).
     #[inline]
+    #[must_use]
+    pub fn density_and_speed_of_sound(&self, alt_m: f64) -> (f64, f64) {
+        let (t_std, p) = Self::standard_t_p(Self::geopotential_m(alt_m));
+        let a = air(t_std + self.temperature_offset_k, p);
+        (a.density_kgpm3, a.speed_of_sound_mps)
+    }
+
+    /// Air properties at geometric altitude `alt_m` above mean sea level.
     #[must_use]
     pub fn at(&self, alt_m: f64) -> AirState {
         let (t_std, p) = Self::standard_t_p(Self::geopotential_m(alt_m));
@@ -337,11 +354,10 @@ impl Atmosphere {
     #[inline]
     #[must_use]
     pub fn density_and_speed_of_sound(&self, alt_m: f64) -> (f64, f64) {
-        let a = match self {
-            Atmosphere::Standard(s) => s.at(alt_m),
-            Atmosphere::Tabulated(t) => return t.density_and_speed_of_sound(alt_m),
-        };
-        (a.density_kgpm3, a.speed_of_sound_mps)
+        match self {
+            Atmosphere::Standard(s) => s.density_and_speed_of_sound(alt_m),
+            Atmosphere::Tabulated(t) => t.density_and_speed_of_sound(alt_m),
+        }
     }
 }
 
@@ -431,6 +447,11 @@ mod tests {
         }
         // 5.7 ulp seen (layer 5, where |c ln(T_b / T)| approaches 3).
         assert!(worst < 8.0, "worst difference {worst} ulp");
+        for z in [-300.0, 0.0, 5_000.0, 11_019.0, 30_000.0, 83_000.0, 95_000.0] {
+            let s = Us1976 { temperature_offset_k: 7.0 };
+            let a = s.at(z);
+            assert_eq!(s.density_and_speed_of_sound(z), (a.density_kgpm3, a.speed_of_sound_mps));
+        }
         assert!(Us1976::standard_t_p(f64::NAN).1.is_nan());
         assert_eq!(Us1976::standard_t_p(f64::INFINITY).1, 0.0);
     }
