@@ -21,15 +21,89 @@ pub enum TableError {
     NotFinite(usize),
 }
 
+/// A strictly increasing abscissa (at least 2 finite values) with what its lookups need: the
+/// reciprocal spacing when it is evenly spaced (an O(1) segment search) and the reciprocal of
+/// every segment's width, so that the interpolation fraction of a lookup is a product, not a
+/// division (the lookups of the aerodynamic tables lie on the dependency chain of every
+/// derivative evaluation).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    x: Vec<f64>,
+    /// Reciprocal spacing of an evenly spaced abscissa.
+    uniform: Option<f64>,
+    /// 1 / (x[i + 1] - x[i]) for every segment i.
+    inv_width: Vec<f64>,
+}
+
+/// Where a value lies on a [`Grid`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GridPoint {
+    /// At or below the first abscissa.
+    Below,
+    /// At or above the last abscissa.
+    Above,
+    /// In segment `i` at fraction `f` of its width: (v - x[i]) / (x[i + 1] - x[i]), taken as
+    /// (v - x[i]) times the reciprocal width (within an ulp of the quotient). NaN lies here,
+    /// with a NaN fraction.
+    Inside(usize, f64),
+}
+
+impl Grid {
+    /// Checks the abscissa: at least 2 values, all finite, strictly increasing.
+    pub fn new(x: Vec<f64>) -> Result<Self, TableError> {
+        if x.len() < 2 {
+            return Err(TableError::TooShort(x.len()));
+        }
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(TableError::NotFinite(i));
+        }
+        for i in 1..x.len() {
+            if x[i] <= x[i - 1] {
+                return Err(TableError::NotIncreasing(i, x[i - 1], x[i]));
+            }
+        }
+        let uniform = uniform_spacing(&x);
+        let inv_width = x.windows(2).map(|w| 1.0 / (w[1] - w[0])).collect();
+        Ok(Self { x, uniform, inv_width })
+    }
+
+    /// The abscissa values.
+    #[must_use]
+    pub fn x(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// Index `i` of the segment `[x[i], x[i+1]]` that holds `v` (clamped to the end segments).
+    #[inline(always)]
+    #[must_use]
+    pub fn segment(&self, v: f64) -> usize {
+        segment_of(&self.x, self.uniform, v)
+    }
+
+    /// Where `v` lies. (Always inlined: the callers' interpolations then use the fraction
+    /// from registers.)
+    #[inline(always)]
+    #[must_use]
+    pub fn locate(&self, v: f64) -> GridPoint {
+        let n = self.x.len();
+        if v <= self.x[0] {
+            return GridPoint::Below;
+        }
+        if v >= self.x[n - 1] {
+            return GridPoint::Above;
+        }
+        let i = self.segment(v);
+        GridPoint::Inside(i, (v - self.x[i]) * self.inv_width[i])
+    }
+}
+
 /// A piecewise-linear table y(x).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table1 {
-    x: Vec<f64>,
+    grid: Grid,
     y: Vec<f64>,
     /// Integral of the interpolant from x[0] to x[i].
     cumulative: Vec<f64>,
-    /// Reciprocal spacing of an evenly spaced abscissa, for an O(1) segment search.
-    uniform: Option<f64>,
 }
 
 /// Reciprocal of the spacing when the abscissa `x` (strictly increasing, at least 2 values) is
@@ -49,7 +123,7 @@ pub fn uniform_spacing(x: &[f64]) -> Option<f64> {
 /// operations, fewer than the call.)
 #[inline(always)]
 #[must_use]
-pub fn segment_of(x: &[f64], uniform: Option<f64>, v: f64) -> usize {
+fn segment_of(x: &[f64], uniform: Option<f64>, v: f64) -> usize {
     let n = x.len();
     match uniform {
         Some(inv_dx) if v.is_finite() => {
@@ -73,31 +147,22 @@ impl Table1 {
         if x.len() != y.len() {
             return Err(TableError::LengthMismatch(x.len(), y.len()));
         }
-        if x.len() < 2 {
-            return Err(TableError::TooShort(x.len()));
+        let grid = Grid::new(x)?;
+        if let Some(i) = y.iter().position(|v| !v.is_finite()) {
+            return Err(TableError::NotFinite(i));
         }
-        for (i, v) in x.iter().chain(y.iter()).enumerate() {
-            if !v.is_finite() {
-                return Err(TableError::NotFinite(i % x.len()));
-            }
-        }
-        for i in 1..x.len() {
-            if x[i] <= x[i - 1] {
-                return Err(TableError::NotIncreasing(i, x[i - 1], x[i]));
-            }
-        }
+        let x = grid.x();
         let mut cumulative = vec![0.0; x.len()];
         for i in 1..x.len() {
             cumulative[i] = cumulative[i - 1] + 0.5 * (y[i - 1] + y[i]) * (x[i] - x[i - 1]);
         }
-        let uniform = uniform_spacing(&x);
-        Ok(Self { x, y, cumulative, uniform })
+        Ok(Self { grid, y, cumulative })
     }
 
     /// Abscissa values.
     #[must_use]
     pub fn x(&self) -> &[f64] {
-        &self.x
+        self.grid.x()
     }
 
     /// Ordinate values.
@@ -106,41 +171,29 @@ impl Table1 {
         &self.y
     }
 
-    /// Index `i` of the segment `[x[i], x[i+1]]` that holds `x` (clamped to the end segments).
-    fn segment(&self, x: f64) -> usize {
-        segment_of(&self.x, self.uniform, x)
-    }
-
     /// Linear interpolation, clamped to the end values outside the abscissa range.
     #[must_use]
     pub fn eval(&self, x: f64) -> f64 {
-        let n = self.x.len();
-        if x <= self.x[0] {
-            return self.y[0];
+        match self.grid.locate(x) {
+            GridPoint::Below => self.y[0],
+            GridPoint::Above => self.y[self.y.len() - 1],
+            GridPoint::Inside(i, f) => self.y[i] + f * (self.y[i + 1] - self.y[i]),
         }
-        if x >= self.x[n - 1] {
-            return self.y[n - 1];
-        }
-        let i = self.segment(x);
-        let f = (x - self.x[i]) / (self.x[i + 1] - self.x[i]);
-        self.y[i] + f * (self.y[i + 1] - self.y[i])
     }
 
     /// Integral of the interpolant from `x[0]` to `x` (exact for the piecewise-linear function;
     /// zero before the first abscissa, and the interpolant is taken as zero after the last).
     #[must_use]
     pub fn integral_to(&self, x: f64) -> f64 {
-        let n = self.x.len();
-        if x <= self.x[0] {
-            return 0.0;
+        match self.grid.locate(x) {
+            GridPoint::Below => 0.0,
+            GridPoint::Above => self.cumulative[self.cumulative.len() - 1],
+            GridPoint::Inside(i, f) => {
+                let x0 = self.grid.x()[i];
+                let yx = self.y[i] + f * (self.y[i + 1] - self.y[i]);
+                self.cumulative[i] + 0.5 * (self.y[i] + yx) * (x - x0)
+            }
         }
-        if x >= self.x[n - 1] {
-            return self.cumulative[n - 1];
-        }
-        let i = self.segment(x);
-        let (x0, x1) = (self.x[i], self.x[i + 1]);
-        let yx = self.y[i] + (x - x0) / (x1 - x0) * (self.y[i + 1] - self.y[i]);
-        self.cumulative[i] + 0.5 * (self.y[i] + yx) * (x - x0)
     }
 }
 

@@ -53,7 +53,7 @@
 //! 003: alpha_t up to 15 deg); nothing models stall or tumbling.
 
 use super::{AirData, ControlSchedule, Controls, Flow, Loads, rate_factor};
-use crate::table::TableError;
+use crate::table::{Grid, GridPoint, TableError};
 
 /// The coefficients of [`Axisymmetric`] at one Mach number, per rad.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -140,20 +140,18 @@ impl AxiCoefficients {
 /// at the end values outside the grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MachTable {
-    /// Strictly increasing Mach numbers; empty for constant coefficients.
-    mach: Vec<f64>,
+    /// The Mach grid; None for constant coefficients.
+    grid: Option<Grid>,
     /// Coefficients at each Mach number, row-major (one row per Mach number; one row if
     /// constant).
     rows: Vec<[f64; AxiCoefficients::COUNT]>,
-    /// Reciprocal spacing of an evenly spaced grid (O(1) interval search).
-    uniform: Option<f64>,
 }
 
 impl MachTable {
     /// Constant coefficients.
     #[must_use]
     pub fn constant(c: AxiCoefficients) -> Self {
-        Self { mach: Vec::new(), rows: vec![c.to_array()], uniform: None }
+        Self { grid: None, rows: vec![c.to_array()] }
     }
 
     /// A table: `rows[i]` holds the coefficients at `mach[i]`. The checks are those of
@@ -162,28 +160,18 @@ impl MachTable {
         if mach.len() != rows.len() {
             return Err(TableError::LengthMismatch(mach.len(), rows.len()));
         }
-        if mach.len() < 2 {
-            return Err(TableError::TooShort(mach.len()));
-        }
+        let grid = Grid::new(mach)?;
         let rows: Vec<_> = rows.iter().map(AxiCoefficients::to_array).collect();
-        for (i, m) in mach.iter().enumerate() {
-            if !m.is_finite() || !rows[i].iter().all(|c| c.is_finite()) {
-                return Err(TableError::NotFinite(i));
-            }
+        if let Some(i) = rows.iter().position(|r| !r.iter().all(|c| c.is_finite())) {
+            return Err(TableError::NotFinite(i));
         }
-        for i in 1..mach.len() {
-            if mach[i] <= mach[i - 1] {
-                return Err(TableError::NotIncreasing(i, mach[i - 1], mach[i]));
-            }
-        }
-        let uniform = crate::table::uniform_spacing(&mach);
-        Ok(Self { mach, rows, uniform })
+        Ok(Self { grid: Some(grid), rows })
     }
 
     /// The Mach grid (empty for constant coefficients).
     #[must_use]
     pub fn mach(&self) -> &[f64] {
-        &self.mach
+        self.grid.as_ref().map_or(&[], Grid::x)
     }
 
     /// The coefficients at grid point `i` (at the only point when constant).
@@ -197,17 +185,15 @@ impl MachTable {
     #[inline]
     #[must_use]
     pub fn eval(&self, m: f64) -> AxiCoefficients {
-        let n = self.mach.len();
-        if n < 2 || m <= self.mach[0] {
-            return AxiCoefficients::from_array(self.rows[0]);
+        let Some(grid) = &self.grid else { return AxiCoefficients::from_array(self.rows[0]) };
+        match grid.locate(m) {
+            GridPoint::Below => AxiCoefficients::from_array(self.rows[0]),
+            GridPoint::Above => AxiCoefficients::from_array(self.rows[self.rows.len() - 1]),
+            GridPoint::Inside(i, f) => {
+                let (a, b) = (&self.rows[i], &self.rows[i + 1]);
+                AxiCoefficients::from_array(std::array::from_fn(|k| a[k] + f * (b[k] - a[k])))
+            }
         }
-        if m >= self.mach[n - 1] {
-            return AxiCoefficients::from_array(self.rows[n - 1]);
-        }
-        let i = crate::table::segment_of(&self.mach, self.uniform, m);
-        let f = (m - self.mach[i]) / (self.mach[i + 1] - self.mach[i]);
-        let (a, b) = (&self.rows[i], &self.rows[i + 1]);
-        AxiCoefficients::from_array(std::array::from_fn(|k| a[k] + f * (b[k] - a[k])))
     }
 }
 
@@ -271,29 +257,34 @@ impl Axisymmetric {
         let k = rate_factor(self.ref_length_m, speed, self.min_airspeed_mps);
         let (pitch, yaw) = (d3 - d1, d4 - d2);
 
-        let cl_alpha = c.cl_alpha * self.cl_alpha_scale;
-        let c_lift = cl_alpha * eta_z + c.cl_delta * pitch;
-        let c_side = -cl_alpha * eta_y + c.cl_delta * yaw;
-        let c_drag = self.cd_scale
-            * (c.cd0
-                + c.cd_delta * (d1.abs() + d2.abs() + d3.abs() + d4.abs())
-                + c.cd_induced_k * (c_lift * c_lift + c_side * c_side));
+        // The arithmetic is arranged so that the fewest operations follow the coefficients,
+        // which come last (after the airspeed, the Mach number and the table): the scale factors
+        // go on the incidence and on the other factors, and the force's products with the
+        // velocity are formed beforehand. (The derivative's chain of dependent operations, not
+        // its operation count, sets the time of an RK4 step.)
+        let (sy, sz) = (self.cl_alpha_scale * eta_y, self.cl_alpha_scale * eta_z);
+        let c_lift = c.cl_alpha * sz + c.cl_delta * pitch;
+        let c_side = c.cl_delta * yaw - c.cl_alpha * sy;
+        let c_drag = self.cd_scale * (c.cd0 + c.cd_delta * (d1.abs() + d2.abs() + d3.abs() + d4.abs()))
+            + (self.cd_scale * c.cd_induced_k) * (c_lift * c_lift + c_side * c_side);
 
-        let cm_alpha = c.cm_alpha * self.cm_alpha_scale;
-        let damping = (c.cm_q + c.cm_alphadot) * self.cm_q_scale;
+        let (my, mz) = (self.cm_alpha_scale * eta_y, self.cm_alpha_scale * eta_z);
+        let (dq, dr) = (self.cm_q_scale * q * k, self.cm_q_scale * r * k);
+        let damping = c.cm_q + c.cm_alphadot;
         let c_roll = c.cell_delta * (d1 + d2 + d3 + d4) + c.cell_p * p * k;
-        let c_pitch = cm_alpha * eta_z + damping * q * k + c.cm_delta * pitch;
-        let c_yaw = -cm_alpha * eta_y + damping * r * k + c.cm_delta * yaw;
+        let c_pitch = (c.cm_alpha * mz + damping * dq) + c.cm_delta * pitch;
+        let c_yaw = (damping * dr - c.cm_alpha * my) + c.cm_delta * yaw;
 
         let qs = flow.qbar_pa * self.ref_area_m2;
         // q S / V without the division: q = rho V² / 2.
         let f = 0.5 * air.rho_kgpm3 * speed * self.ref_area_m2;
+        let (fu, fv, fw) = (f * u, f * v, f * w);
         let qsd = qs * self.ref_length_m;
         Loads {
             force_body_n: [
-                f * (-c_drag * u + c_lift * w - c_side * v),
-                f * (-c_drag * v + c_side * u),
-                f * (-c_drag * w - c_lift * u),
+                (c_lift * fw - c_side * fv) - c_drag * fu,
+                c_side * fu - c_drag * fv,
+                -(c_lift * fu) - c_drag * fw,
             ],
             moment_body_nm: [qsd * c_roll, qsd * c_pitch, qsd * c_yaw],
             thrust_n: 0.0,

@@ -73,13 +73,23 @@ pub struct Flow {
 #[inline]
 #[must_use]
 pub fn flow(air: &AirData) -> Flow {
-    let airspeed_mps = norm(air.vel_air_body_mps);
+    flow_at_airspeed(norm(air.vel_air_body_mps), air)
+}
+
+/// [`flow`] with the airspeed given: the norm of the air-relative velocity in any axes (a
+/// rotation leaves it unchanged up to rounding). The rigid body takes it in NED axes, where
+/// the velocity is known before its rotation to body axes.
+#[inline]
+#[must_use]
+pub fn flow_at_airspeed(airspeed_mps: f64, air: &AirData) -> Flow {
     if airspeed_mps == 0.0 {
         return Flow::default();
     }
     Flow {
         airspeed_mps,
-        mach: airspeed_mps / air.speed_of_sound_mps,
+        // By the reciprocal of the speed of sound, which is known before the airspeed: the
+        // division then runs in parallel with the airspeed's chain instead of after it.
+        mach: airspeed_mps * (1.0 / air.speed_of_sound_mps),
         qbar_pa: 0.5 * air.rho_kgpm3 * airspeed_mps * airspeed_mps,
     }
 }
@@ -152,21 +162,25 @@ fn total_alpha([u, v, w]: Vec3) -> f64 {
 /// components of α_t). While 0 < c ≤ u / 16 (α_t below 3.58°, where a stable projectile
 /// spends nearly all its flight) both come from seven terms of the series
 /// atan(t) / t = Σₖ (−t²)ᵏ / (2k + 1), t = c / u (for t ≤ 1/16 the first omitted term,
-/// t¹⁴ / 15, is below 1e-18 of a sum near 1), within an ulp of atan2 and without its cost;
+/// t¹⁴ / 15, is below 1e-18 of a sum near 1), within 2 ε relative of atan2 (t and the ratio
+/// take the reciprocal of u, one rounding more than a quotient) and without its cost;
 /// otherwise from atan2. The series is summed by Estrin's scheme, which halves the chain of
 /// dependent operations of Horner's.
 #[inline]
 #[must_use]
 pub fn total_alpha_and_ratio(u: f64, c: f64) -> (f64, f64) {
     if c > 0.0 && c <= 0.0625 * u {
-        let t = c / u;
+        // One reciprocal for both quotients, which starts as soon as u is known (in parallel
+        // with the square root of the crossflow), not after it.
+        let inv_u = 1.0 / u;
+        let t = c * inv_u;
         let z = t * t;
         let z2 = z * z;
         let z4 = z2 * z2;
         let s = (1.0 - z * (1.0 / 3.0))
             + z2 * (1.0 / 5.0 - z * (1.0 / 7.0))
             + z4 * ((1.0 / 9.0 - z * (1.0 / 11.0)) + z2 * (1.0 / 13.0));
-        (t * s, s / u)
+        (t * s, s * inv_u)
     } else {
         let a = c.atan2(u);
         (a, if c > 0.0 { a / c } else { 0.0 })
@@ -363,14 +377,14 @@ mod tests {
     use super::*;
 
     #[test]
-    fn total_alpha_series_is_atan2_to_an_ulp() {
+    fn total_alpha_series_is_atan2_to_two_epsilon() {
         // Across the series' range (up to c = u / 16) and beyond it, against atan2.
         for u in [1e-3, 0.7, 30.0, 1200.0, -5.0_f64] {
             for k in 0..=2000 {
                 let c = u.abs() * 0.1 * f64::from(k) / 2000.0;
                 let (a, ratio) = total_alpha_and_ratio(u, c);
                 let want = c.atan2(u);
-                assert!((a - want).abs() <= 1.5 * f64::EPSILON * want, "u {u} c {c}: {a} vs {want}");
+                assert!((a - want).abs() <= 2.0 * f64::EPSILON * want, "u {u} c {c}: {a} vs {want}");
                 let want_ratio = if c > 0.0 { want / c } else { 0.0 };
                 assert!(
                     (ratio - want_ratio).abs() <= 3.0 * f64::EPSILON * want_ratio,

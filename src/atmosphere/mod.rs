@@ -332,8 +332,8 @@ impl Tabulated {
 pub enum Atmosphere {
     /// U.S. Standard Atmosphere 1976, with its temperature offset.
     Standard(Us1976),
-    /// A tabulated profile.
-    Tabulated(Tabulated),
+    /// A tabulated profile (boxed: its tables take some 30 times the standard day's 8 bytes).
+    Tabulated(Box<Tabulated>),
 }
 
 impl Atmosphere {

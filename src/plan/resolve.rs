@@ -337,7 +337,7 @@ fn resolve_atmosphere(doc: &RunDoc, offset_k: f64) -> Result<Atmosphere, Invalid
             let t = table("atmosphere.profile", &p.alt_m, &p.temperature_k, "alt_m")?;
             let lp: Vec<f64> = p.pressure_pa.iter().map(|v| v.ln()).collect();
             let lp = table("atmosphere.profile", &p.alt_m, &lp, "alt_m")?;
-            Ok(Atmosphere::Tabulated(Tabulated::new(t, lp, offset_k)))
+            Ok(Atmosphere::Tabulated(Box::new(Tabulated::new(t, lp, offset_k))))
         }
     }
 }

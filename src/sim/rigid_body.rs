@@ -43,7 +43,7 @@
 
 use super::flight::{Dynamics, Obs, Phase, air_motion, kin, rail_constrained, rail_dir_i, rotate_to_ned};
 use super::{MassProperties, RunInputs, SimFailure, Vehicle};
-use crate::aero::{AirData, flow};
+use crate::aero::{AirData, flow_at_airspeed};
 use crate::earth::Local;
 use crate::math::{
     Mat3, Vec3, add, cross, inverse, mul, mul_t_vec, mul_vec, norm, quat, scale, sub, transpose,
@@ -225,7 +225,8 @@ impl Dynamics<N> for RigidBody {
         }
         let c_b_i = quat::dcm(&q);
         let c_bn = c_b_ned(&c_b_i, self.flat_earth, &k.local);
-        let v_air_b = mul_vec(&c_bn, sub(k.vel_ned_mps, wind_ned));
+        let v_air_ned = sub(k.vel_ned_mps, wind_ned);
+        let v_air_b = mul_vec(&c_bn, v_air_ned);
         let omega_e = inp.earth.omega_i();
         let mut rate_air_b = if omega_e == [0.0; 3] { w } else { sub(w, mul_vec(&c_b_i, omega_e)) };
         if let Some(g) = gust_rates_ned {
@@ -237,7 +238,7 @@ impl Dynamics<N> for RigidBody {
             rho_kgpm3,
             speed_of_sound_mps,
         };
-        let flow = flow(&air_data);
+        let flow = flow_at_airspeed(norm(v_air_ned), &air_data);
         let veh = &inp.vehicle;
         let controls = match (&phase.controls, &phase.fixed_controls) {
             (Some(c), _) => c.at(t),
@@ -259,15 +260,18 @@ impl Dynamics<N> for RigidBody {
         };
         let mass_kg = m.mass_kg;
 
+        // The aerodynamic force is the last input to be known (it waits on the Mach table):
+        // each sum takes it last, and the 1 / m goes on the rotation, not on the force.
         let mut f_b = loads.force_body_n;
-        let mut m_cg = add(loads.moment_body_nm, cross(m.aero_arm_m, loads.force_body_n));
+        let mut m_cg = loads.moment_body_nm;
         if let Some(motor) = veh.motor.as_ref().filter(|_| thrust_n != 0.0) {
             let t_b = scale(motor.dir_body, thrust_n);
             f_b = add(f_b, t_b);
             m_cg = add(m_cg, cross(sub(motor.position_body_m, m.cg_m), t_b));
         }
         let g = inp.earth.gravity_i(&k.local, r);
-        let mut a = add(scale(mul_t_vec(&c_b_i, f_b), m.inv_mass), g);
+        let c_b_i_per_kg = c_b_i.map(|row| scale(row, m.inv_mass));
+        let mut a = add(mul_t_vec(&c_b_i_per_kg, f_b), g);
         let w_dot = if phase.on_rail {
             a = rail_constrained(&inp.earth, r, v, a, rail_dir_i(inp, &k.local));
             [0.0; 3]
@@ -279,6 +283,8 @@ impl Dynamics<N> for RigidBody {
                 let i_dot: Mat3 = std::array::from_fn(|i| scale(self.inertia_change[i], frac_rate));
                 rhs = sub(rhs, mul_vec(&i_dot, w));
             }
+            // The moment of the aerodynamic force about the CG.
+            rhs = add(rhs, cross(m.aero_arm_m, loads.force_body_n));
             m.inv_inertia_kgm2.as_ref().map_or([f64::NAN; 3], |inv| mul_vec_diag(inv, rhs, diagonal))
         };
         let q_dot = quat::derivative(&q, w);

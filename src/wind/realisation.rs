@@ -190,11 +190,14 @@ pub fn axes_sin_cos(agl_m: f64, steady_ned_mps: [f64; 3], v_rel_ned_mps: [f64; 3
         };
         return [sh, ch, 0.0, 1.0];
     }
-    let (sh, ch, vh) = unit(v_rel_ned_mps[0], v_rel_ned_mps[1]);
-    let n = (vh * vh + v_rel_ned_mps[2] * v_rel_ned_mps[2]).sqrt();
+    let [x, y, z] = v_rel_ned_mps;
+    let (sh, ch, vh) = unit(x, y);
+    // The magnitude from the components, not from vh: its root then runs in parallel with
+    // vh's instead of after it.
+    let n = (x * x + y * y + z * z).sqrt();
     let (sp, cp) = if n > 0.0 {
         let inv = 1.0 / n;
-        (-v_rel_ned_mps[2] * inv, vh * inv)
+        (-z * inv, vh * inv)
     } else {
         (0.0, 1.0)
     };
