@@ -4,7 +4,7 @@
 //!     cargo bench --bench turbulence
 
 use sortie::io::load::load_campaign;
-use sortie::wind::realisation::{Realisation, TurbulenceConfig};
+use sortie::wind::realisation::{Query, Realisation, TurbulenceConfig};
 use sortie::wind::turbulence::{Exceedance, TurbulenceForm};
 use std::hint::black_box;
 use std::path::Path;
@@ -24,11 +24,12 @@ fn main() {
             let n = 2_000_000u64;
             let t0 = Instant::now();
             for k in 0..n {
-                black_box(r.at(k as f64 * 0.01, 60.0, 150.0 + (k % 1000) as f64));
+                let query = || Query { airspeed_mps: 60.0, axes: [0.6, 0.8, 0.28, 0.96] };
+                black_box(r.at(k as f64 * 0.01, query, 150.0 + (k % 1000) as f64));
             }
             let ns = t0.elapsed().as_nanos() as f64 / n as f64;
             println!(
-                "{form:?}, span {span_m:?}: {ns:.1} ns per turbulence update (parameters, filters, 3-4 normal draws)"
+                "{form:?}, span {span_m:?}: {ns:.1} ns per turbulence update (parameters, filters, 3-4 normal draws, rotation to NED)"
             );
         }
     }

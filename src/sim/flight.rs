@@ -34,8 +34,7 @@ use crate::aero::Controls;
 use crate::earth::{Earth, Local};
 use crate::math::{Vec3, add, cross, dot, mul_t_vec, norm, scale, sub};
 use crate::wind::flight_path_axes;
-use crate::wind::realisation::{Realisation, TurbulenceConfig, axes_sin_cos};
-use crate::wind::turbulence::TurbulenceSample;
+use crate::wind::realisation::{Query, Realisation, TurbulenceConfig, axes_sin_cos};
 
 /// Phase flags that select the force model of a step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -150,7 +149,7 @@ pub fn kin<const N: usize>(earth: &Earth, t: f64, y: &[f64; N]) -> Kin {
 }
 
 /// The air's motion at a state: wind velocity (NED, m/s) and, when the turbulence has angular
-/// components, the gust angular rates in the turbulence axes rotated to NED (rad/s).
+/// components, the gust angular rates rotated from the turbulence axes to NED (rad/s).
 #[inline(always)]
 pub fn air_motion(
     inp: &RunInputs,
@@ -177,28 +176,16 @@ pub fn air_motion(
     }
     let mut rates = None;
     if let Some(turb) = turbulence {
-        let s = turb.at_with(t, || norm(v_rel), agl_m);
-        let axes = axes_sin_cos(agl_m, steady, v_rel);
-        w = add(w, rotate_to_ned([s.u_mps, s.v_mps, s.w_mps], axes));
-        if has_rates(&s) {
-            rates = Some(rotate_to_ned([s.p_rps, s.q_rps, s.r_rps], axes));
+        // The turbulence comes in NED, rotated when its grid point was made: the axes of this
+        // state are computed only if the grid advances here.
+        let query = || Query { airspeed_mps: norm(v_rel), axes: axes_sin_cos(agl_m, steady, v_rel) };
+        let s = turb.at(t, query, agl_m);
+        w = add(w, s.vel_ned_mps);
+        if turb.has_rates() {
+            rates = Some(s.rates_ned_rps);
         }
     }
     (w, rates)
-}
-
-fn has_rates(s: &TurbulenceSample) -> bool {
-    s.p_rps != 0.0 || s.q_rps != 0.0 || s.r_rps != 0.0
-}
-
-/// Components in axes of heading h and pitch p, given as [sin h, cos h, sin p, cos p] (x along
-/// the heading, pitched up by p; y horizontal to the right), rotated to NED. (Inline: the
-/// products of the sines and cosines are then shared by the rotations of one evaluation.)
-#[inline]
-pub(crate) fn rotate_to_ned(v: Vec3, [sh, ch, sp, cp]: [f64; 4]) -> Vec3 {
-    let [u, vv, w] = v;
-    let (cpch, cpsh, spch, spsh) = (cp * ch, cp * sh, sp * ch, sp * sh);
-    [u * cpch - vv * sh + w * spch, u * cpsh + vv * ch + w * spsh, -u * sp + w * cp]
 }
 
 /// The rail constraint applied to the inertial acceleration `a_i` of a state at position

@@ -35,21 +35,22 @@
 //! The air-relative velocity (Earth-relative velocity minus the wind, rotated to body axes)
 //! and the body rates relative to the air (w_b minus the Earth's rotation, minus the angular
 //! gust components of the turbulence when its model has them, rotated from the turbulence
-//! axes to body axes) feed the aerodynamic model ([`crate::aero`]).
+//! axes to NED where their grid sample was made ([`crate::wind::realisation`]) and from NED to
+//! body axes) feed the aerodynamic model ([`crate::aero`]). The airspeed is the norm of the
+//! air-relative velocity before its rotation (the same value up to rounding, known earlier).
 //!
 //! On the launch rail the body is fixed to the Earth in attitude (its angular velocity is
 //! the Earth's and stays so) and its centre of mass moves along the rail
 //! ([`super::flight::rail_constrained`]).
 
-use super::flight::{Dynamics, Obs, Phase, air_motion, kin, rail_constrained, rail_dir_i, rotate_to_ned};
+use super::flight::{Dynamics, Obs, Phase, air_motion, kin, rail_constrained, rail_dir_i};
 use super::{MassProperties, RunInputs, SimFailure, Vehicle};
 use crate::aero::{AirData, flow_at_airspeed};
 use crate::earth::Local;
 use crate::math::{
     Mat3, Vec3, add, cross, inverse, mul, mul_t_vec, mul_vec, norm, quat, scale, sub, transpose,
 };
-use crate::wind::realisation::Realisation;
-use crate::wind::realisation::axes_sin_cos;
+use crate::wind::realisation::{Realisation, axes_sin_cos, rotate_to_ned};
 
 /// State size: position, velocity, quaternion, body rates, air distance.
 pub const N: usize = 14;

@@ -8,21 +8,26 @@
 //! needs it (the vehicle state at that time), so intensities and scale lengths follow the
 //! trajectory.
 //!
+//! Axes (MIL-F-8785C, MIL-HDBK-1797): below 1000 ft above ground the components are in
+//! mean-wind axes (u along the horizontal mean wind, v to its right, w down; when the mean wind
+//! is below 0.1 m/s the horizontal direction of flight stands in for it), from 1000 ft up in the
+//! flight-path axes of the air-relative velocity (the point mass has no body axes; its body is
+//! taken aligned with the relative wind). Each grid sample is rotated to NED when it is made,
+//! with the axes of the same query that sets its airspeed and height ([`axes_sin_cos`]), and is
+//! kept in both: the model axes for reports, NED for the flight. Over one grid interval the
+//! field is therefore fixed in NED, not turned with the vehicle's flight path, and the
+//! derivative evaluations between grid points need no rotation (nor the flight-path axes of
+//! their state, whose square roots and divisions would otherwise lie on the dependency chain of
+//! every evaluation). For grid_dt_s << L / V the flight path turns by a negligible angle in one
+//! interval.
+//!
 //! Between grid points the sample is interpolated linearly (smoother forces for the
 //! integrator than a hold; the interpolation is a low-pass filter at the grid's Nyquist
 //! frequency, negligible for grid_dt_s << L / V). A window of recent grid samples is kept so
 //! that event location and time-history sampling can look back inside the last integration
 //! step; queries older than the window get its oldest sample.
-//!
-//! Axes (MIL-F-8785C, MIL-HDBK-1797): below 1000 ft above ground the components are in
-//! mean-wind axes (u along the horizontal mean wind, v to its right, w down; when the mean wind
-//! is below 0.1 m/s the horizontal direction of flight stands in for it), from 1000 ft up in the
-//! flight-path axes of the air-relative velocity (the point mass has no body axes; its body is
-//! taken aligned with the relative wind).
 
-use super::turbulence::{
-    Exceedance, Turbulence, TurbulenceError, TurbulenceForm, TurbulenceSample, milspec, to_ned,
-};
+use super::turbulence::{Exceedance, Turbulence, TurbulenceError, TurbulenceForm, TurbulenceSample, milspec};
 
 /// Height above ground below which mean-wind axes are used, m (1000 ft).
 pub const LOW_ALTITUDE_AGL_M: f64 = 304.8;
@@ -42,6 +47,27 @@ pub struct TurbulenceConfig {
     pub grid_dt_s: f64,
 }
 
+/// The turbulence at one time: in the model axes and in NED.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct GridSample {
+    /// Velocities and rates in the model axes.
+    pub model: TurbulenceSample,
+    /// The velocity (u, v, w) rotated to NED, m/s.
+    pub vel_ned_mps: [f64; 3],
+    /// The gust rates (p, q, r) rotated to NED, rad/s (zeros without a span).
+    pub rates_ned_rps: [f64; 3],
+}
+
+/// What a query tells the realisation when the grid must advance: the airspeed relative to the
+/// mean wind (m/s) and the model axes as [`axes_sin_cos`] gives them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Query {
+    /// Airspeed relative to the mean wind, m/s.
+    pub airspeed_mps: f64,
+    /// [sin heading, cos heading, sin pitch, cos pitch] of the model axes.
+    pub axes: [f64; 4],
+}
+
 /// The turbulence of one run.
 #[derive(Debug)]
 pub struct Realisation {
@@ -50,7 +76,7 @@ pub struct Realisation {
     /// 1 / `grid_dt_s`.
     per_grid_dt: f64,
     /// The most recent grid samples, a ring: sample k at index k & `mask`.
-    samples: Vec<TurbulenceSample>,
+    samples: Vec<GridSample>,
     mask: u64,
     /// Number of grid samples made: the ring holds samples `made - samples.len()` (from 0)
     /// to `made - 1`.
@@ -58,7 +84,7 @@ pub struct Realisation {
     /// The last query's time (NaN for none) and answer, valid until the grid advances (the
     /// second and third RK4 stages ask at the same time).
     last_t_s: f64,
-    last: TurbulenceSample,
+    last: GridSample,
 }
 
 impl Realisation {
@@ -80,47 +106,52 @@ impl Realisation {
             config: *config,
             generator,
             per_grid_dt: 1.0 / config.grid_dt_s,
-            samples: vec![TurbulenceSample::default(); len],
+            samples: vec![GridSample::default(); len],
             mask: len as u64 - 1,
             made: 0,
             last_t_s: f64::NAN,
-            last: TurbulenceSample::default(),
+            last: GridSample::default(),
         })
     }
 
-    /// Advances the grid until `made` samples have been made.
+    /// Whether the samples have gust rates (the configuration has a span).
+    #[must_use]
+    pub fn has_rates(&self) -> bool {
+        self.config.span_m.is_some()
+    }
+
+    /// Advances the grid until `made` samples have been made, each with the query's airspeed
+    /// and axes and the height above ground `agl_m`.
     #[inline(never)]
-    fn make(&mut self, made: u64, airspeed_mps: f64, agl_m: f64) {
+    fn make(&mut self, made: u64, q: Query, agl_m: f64) {
         let c = &self.config;
         while self.made < made {
             let params = milspec(c.form, c.w20_mps, c.exceedance, agl_m.max(0.0));
-            let s = self.generator.step(airspeed_mps, &params);
+            let s = self.generator.step(q.airspeed_mps, &params);
             let i = (self.made & self.mask) as usize;
-            self.samples[i] = s;
+            self.samples[i] = GridSample {
+                model: s,
+                vel_ned_mps: rotate_to_ned([s.u_mps, s.v_mps, s.w_mps], q.axes),
+                rates_ned_rps: rotate_to_ned([s.p_rps, s.q_rps, s.r_rps], q.axes),
+            };
             self.made += 1;
         }
         self.last_t_s = f64::NAN;
     }
 
-    /// The sample at time `t_s` (model axes), advancing the filters as needed with the
-    /// airspeed relative to the mean wind `airspeed_mps` and the height above ground `agl_m`.
+    /// The turbulence at time `t_s`, advancing the filters as needed with the airspeed and the
+    /// axes that `query` gives (called only where the grid advances: most derivative
+    /// evaluations need no new grid point) and the height above ground `agl_m`.
     #[inline]
-    pub fn at(&mut self, t_s: f64, airspeed_mps: f64, agl_m: f64) -> TurbulenceSample {
-        self.at_with(t_s, || airspeed_mps, agl_m)
-    }
-
-    /// [`at`](Self::at) with the airspeed computed by `airspeed_mps` only where the filters
-    /// advance (the derivative evaluations, most of which need no new grid point).
-    #[inline]
-    pub fn at_with(&mut self, t_s: f64, airspeed_mps: impl FnOnce() -> f64, agl_m: f64) -> TurbulenceSample {
+    pub fn at(&mut self, t_s: f64, query: impl FnOnce() -> Query, agl_m: f64) -> GridSample {
         if t_s != self.last_t_s {
-            self.interpolate(t_s, airspeed_mps, agl_m);
+            self.interpolate(t_s, query, agl_m);
         }
         self.last
     }
 
     /// [`at`](Self::at) without the memo of the last query: the answer into the memo.
-    fn interpolate(&mut self, t_s: f64, airspeed_mps: impl FnOnce() -> f64, agl_m: f64) {
+    fn interpolate(&mut self, t_s: f64, query: impl FnOnce() -> Query, agl_m: f64) {
         let x = (t_s * self.per_grid_dt).max(0.0);
         // Grid index and fraction; a time on the grid (up to 1e-9 of an interval) takes the grid
         // sample itself. (x ≥ 0, so the cast truncates to the floor; no library calls. x − k is
@@ -135,7 +166,7 @@ impl Realisation {
         }
         let k = k as u64;
         if self.made < k + 2 {
-            self.make(k + 2, airspeed_mps(), agl_m);
+            self.make(k + 2, query(), agl_m);
         }
         let len = self.samples.len() as u64;
         if k + len < self.made {
@@ -144,31 +175,30 @@ impl Realisation {
             self.last_t_s = t_s;
             return;
         }
-        let (a, b) = (self.samples[(k & self.mask) as usize], self.samples[((k + 1) & self.mask) as usize]);
+        let (a, b) = (&self.samples[(k & self.mask) as usize], &self.samples[((k + 1) & self.mask) as usize]);
         let lerp = |p: f64, q: f64| p + f * (q - p);
+        let lerp3 = |p: [f64; 3], q: [f64; 3]| [lerp(p[0], q[0]), lerp(p[1], q[1]), lerp(p[2], q[2])];
+        let (am, bm) = (&a.model, &b.model);
         self.last_t_s = t_s;
-        self.last = TurbulenceSample {
-            u_mps: lerp(a.u_mps, b.u_mps),
-            v_mps: lerp(a.v_mps, b.v_mps),
-            w_mps: lerp(a.w_mps, b.w_mps),
-            p_rps: lerp(a.p_rps, b.p_rps),
-            q_rps: lerp(a.q_rps, b.q_rps),
-            r_rps: lerp(a.r_rps, b.r_rps),
+        self.last = GridSample {
+            model: TurbulenceSample {
+                u_mps: lerp(am.u_mps, bm.u_mps),
+                v_mps: lerp(am.v_mps, bm.v_mps),
+                w_mps: lerp(am.w_mps, bm.w_mps),
+                p_rps: lerp(am.p_rps, bm.p_rps),
+                q_rps: lerp(am.q_rps, bm.q_rps),
+                r_rps: lerp(am.r_rps, bm.r_rps),
+            },
+            vel_ned_mps: lerp3(a.vel_ned_mps, b.vel_ned_mps),
+            rates_ned_rps: lerp3(a.rates_ned_rps, b.rates_ned_rps),
         };
     }
 }
 
-/// Heading and pitch (rad) of the axes of the turbulence components at height `agl_m`, given
-/// the steady wind and the velocity relative to it (both NED, m/s).
-#[must_use]
-pub fn axes_heading_pitch(agl_m: f64, steady_ned_mps: [f64; 3], v_rel_ned_mps: [f64; 3]) -> (f64, f64) {
-    let [sh, ch, sp, cp] = axes_sin_cos(agl_m, steady_ned_mps, v_rel_ned_mps);
-    (sh.atan2(ch), sp.atan2(cp))
-}
-
-/// The same axes as [`axes_heading_pitch`] as (sin heading, cos heading, sin pitch, cos
-/// pitch), without trigonometric functions (the rigid body's inner loop). A zero horizontal
-/// direction takes north.
+/// The model axes of the turbulence components at height `agl_m`, given the steady wind and the
+/// velocity relative to it (both NED, m/s), as [sin heading, cos heading, sin pitch, cos pitch]
+/// of the x-axis (heading clockwise from north, pitch up), without trigonometric functions. A
+/// zero horizontal direction takes north.
 #[must_use]
 pub fn axes_sin_cos(agl_m: f64, steady_ned_mps: [f64; 3], v_rel_ned_mps: [f64; 3]) -> [f64; 4] {
     // One division per direction: the reciprocal of its length, then products.
@@ -204,21 +234,29 @@ pub fn axes_sin_cos(agl_m: f64, steady_ned_mps: [f64; 3], v_rel_ned_mps: [f64; 3
     [sh, ch, sp, cp]
 }
 
-/// The turbulence velocity of `sample` in NED (m/s) at height `agl_m`.
+/// Components in axes of heading h and pitch p, given as [sin h, cos h, sin p, cos p] (x along
+/// the heading, pitched up by p; y horizontal to the right), rotated to NED: the rotation of
+/// [`super::turbulence::to_ned`] without its trigonometric functions.
+#[inline]
 #[must_use]
-pub fn turbulence_ned(
-    sample: &TurbulenceSample,
-    agl_m: f64,
-    steady_ned_mps: [f64; 3],
-    v_rel_ned_mps: [f64; 3],
-) -> [f64; 3] {
-    let (h, p) = axes_heading_pitch(agl_m, steady_ned_mps, v_rel_ned_mps);
-    to_ned(sample, h, p)
+pub fn rotate_to_ned(v: [f64; 3], [sh, ch, sp, cp]: [f64; 4]) -> [f64; 3] {
+    let [u, vv, w] = v;
+    let (cpch, cpsh, spch, spsh) = (cp * ch, cp * sh, sp * ch, sp * sh);
+    [u * cpch - vv * sh + w * spch, u * cpsh + vv * ch + w * spsh, -u * sp + w * cp]
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::wind::turbulence::to_ned;
+
+    /// Model axes with x level and to the north.
+    const NORTH_LEVEL: [f64; 4] = [0.0, 1.0, 0.0, 1.0];
+
+    /// The model-axes sample at `t_s` of a realisation queried with a fixed airspeed.
+    fn at(r: &mut Realisation, t_s: f64, airspeed_mps: f64, agl_m: f64) -> TurbulenceSample {
+        r.at(t_s, || Query { airspeed_mps, axes: NORTH_LEVEL }, agl_m).model
+    }
 
     fn config(grid_dt_s: f64) -> TurbulenceConfig {
         TurbulenceConfig {
@@ -239,21 +277,21 @@ mod tests {
         let mut fine = Vec::new();
         let mut t = 0.0;
         while t < 10.0 {
-            fine.push((t, a.at(t, 50.0, 100.0)));
+            fine.push((t, at(&mut a, t, 50.0, 100.0)));
             t += 0.013;
         }
         for k in 0..200 {
             let t = k as f64 * 0.05;
-            let sb = b.at(t, 50.0, 100.0);
+            let sb = at(&mut b, t, 50.0, 100.0);
             let mut ra = Realisation::new(&config(0.01), 5, 3, 20.0).unwrap();
-            let sa = ra.at(t, 50.0, 100.0);
+            let sa = at(&mut ra, t, 50.0, 100.0);
             assert_eq!(sa, sb, "at {t}");
         }
         // Interpolated values lie between neighbouring grid samples.
         assert!(fine.iter().all(|(_, s)| s.u_mps.is_finite()));
         // Another run index gives another realisation.
         let mut c = Realisation::new(&config(0.01), 5, 4, 0.05).unwrap();
-        assert_ne!(c.at(1.0, 50.0, 100.0), b.at(1.0, 50.0, 100.0));
+        assert_ne!(at(&mut c, 1.0, 50.0, 100.0), at(&mut b, 1.0, 50.0, 100.0));
     }
 
     #[test]
@@ -262,29 +300,56 @@ mod tests {
         let mut b = Realisation::new(&config(0.01), 7, 0, 100.0).unwrap();
         // b keeps every sample: the reference.
         let grid: Vec<TurbulenceSample> =
-            (0..=1000).map(|k| b.at(f64::from(k) * 0.01, 50.0, 100.0)).collect();
-        let s = a.at(10.0, 50.0, 100.0);
+            (0..=1000).map(|k| at(&mut b, f64::from(k) * 0.01, 50.0, 100.0)).collect();
+        let s = at(&mut a, 10.0, 50.0, 100.0);
         assert_eq!(s, grid[1000]);
         // Back inside the window (at least the lookback), on and between grid points.
         for k in 995..1000 {
-            assert_eq!(a.at(f64::from(k) * 0.01, 50.0, 100.0), grid[k as usize], "grid point {k}");
-            let mid = a.at((f64::from(k) + 0.25) * 0.01, 50.0, 100.0);
+            assert_eq!(at(&mut a, f64::from(k) * 0.01, 50.0, 100.0), grid[k as usize], "grid point {k}");
+            let mid = at(&mut a, (f64::from(k) + 0.25) * 0.01, 50.0, 100.0);
             let (p, q) = (grid[k as usize].u_mps, grid[k as usize + 1].u_mps);
             assert!((mid.u_mps - (p + 0.25 * (q - p))).abs() <= 1e-12 * (1.0 + p.abs() + q.abs()));
         }
         // Far older than the window: its oldest sample.
-        let oldest = a.at(0.0, 50.0, 100.0);
+        let oldest = at(&mut a, 0.0, 50.0, 100.0);
         assert!(grid[..1000].contains(&oldest) && oldest != grid[0]);
-        assert_eq!(a.at(0.0, 50.0, 100.0), a.at(0.5, 50.0, 100.0));
+        assert_eq!(at(&mut a, 0.0, 50.0, 100.0), at(&mut a, 0.5, 50.0, 100.0));
     }
 
     #[test]
     fn axes_follow_the_mean_wind_low_and_the_flight_path_high() {
         let west = [0.0, 10.0, 0.0]; // blowing toward the east
         let climb_north = [10.0, 0.0, -10.0];
-        let (h, p) = axes_heading_pitch(100.0, west, climb_north);
+        let heading_pitch = |[sh, ch, sp, cp]: [f64; 4]| (sh.atan2(ch), sp.atan2(cp));
+        let (h, p) = heading_pitch(axes_sin_cos(100.0, west, climb_north));
         assert!((h - std::f64::consts::FRAC_PI_2).abs() < 1e-12 && p == 0.0);
-        let (h, p) = axes_heading_pitch(1000.0, west, climb_north);
+        let (h, p) = heading_pitch(axes_sin_cos(1000.0, west, climb_north));
         assert!(h.abs() < 1e-12 && (p - std::f64::consts::FRAC_PI_4).abs() < 1e-12);
+    }
+
+    #[test]
+    fn grid_samples_are_rotated_to_ned_with_the_axes_of_the_query_that_made_them() {
+        let c = TurbulenceConfig { span_m: Some(2.0), ..config(0.01) };
+        let mut r = Realisation::new(&c, 3, 1, 0.05).unwrap();
+        let (h, p) = (2.0_f64, 0.3_f64);
+        let axes = [h.sin(), h.cos(), p.sin(), p.cos()];
+        let q = Query { airspeed_mps: 60.0, axes };
+        // On a grid point the sample is the grid sample: its NED velocity is the model one
+        // rotated with the axes of the query, as to_ned rotates it.
+        let s = r.at(0.5, || q, 800.0);
+        let want = to_ned(&s.model, h, p);
+        assert!((0..3).all(|i| (s.vel_ned_mps[i] - want[i]).abs() < 1e-12), "{s:?} vs {want:?}");
+        let m = s.model;
+        let rates = to_ned(&TurbulenceSample { u_mps: m.p_rps, v_mps: m.q_rps, w_mps: m.r_rps, ..m }, h, p);
+        assert!((0..3).all(|i| (s.rates_ned_rps[i] - rates[i]).abs() < 1e-15));
+        assert!(r.has_rates() && m.p_rps != 0.0);
+        // Queries that need no new grid point do not call the query, and the samples already
+        // made keep their rotation whatever the later axes.
+        let again = r.at(0.505, || unreachable!("no new grid point"), 800.0);
+        let mid = r.at(0.505, || unreachable!("memo"), 800.0);
+        assert_eq!(again, mid);
+        let later = r.at(0.515, || Query { airspeed_mps: 60.0, axes: NORTH_LEVEL }, 800.0);
+        assert_eq!(r.at(0.5, || unreachable!("in the window"), 800.0), s);
+        assert!(later.vel_ned_mps.iter().all(|v| v.is_finite()));
     }
 }

@@ -8,10 +8,14 @@
 //! at the distance flown through the air since their start time (airspeed x elapsed time on
 //! this path) in the path's flight-path axes. Turbulence is the run's realisation
 //! ([`super::realisation`]) on its own noise grid, reported in the model's axes (u, v, w and
-//! the angular components p, q, r when the scenario gives a span) and in NED.
+//! the angular components p, q, r when the scenario gives a span) and in NED. The path is
+//! queried at every grid time in turn, so each grid sample is made with the path's state
+//! (airspeed, height, axes) at the grid time before it and the samples do not depend on
+//! `dt_s`; a simulation whose integration step divides the grid interval makes them the same
+//! way, at its step ends.
 
-use super::realisation::{Realisation, axes_heading_pitch};
-use super::turbulence::{TurbulenceError, to_ned};
+use super::realisation::{Query, Realisation, axes_sin_cos};
+use super::turbulence::TurbulenceError;
 use super::{WindField, flight_path_axes};
 
 /// A straight, constant-airspeed path.
@@ -137,22 +141,40 @@ pub fn sample_path(
     let v_h = (path.airspeed_mps * path.airspeed_mps - climb * climb).max(0.0).sqrt();
     let v_air_ned = [v_h * c, v_h * s, -climb];
     let axes = flight_path_axes(v_air_ned);
+    // The path at time t: north and east position, altitude, height above ground, mean wind.
+    let state = |t: f64| {
+        let (pn, pe) = (v_h * c * t, v_h * s * t);
+        let alt = path.start_alt_m + climb * t;
+        let agl = alt - path.site_alt_m;
+        (pn, pe, alt, agl, field.steady_ned_mps(pn, pe, agl, alt))
+    };
+    let query = |agl: f64, mean: [f64; 3]| {
+        move || Query { airspeed_mps: path.airspeed_mps, axes: axes_sin_cos(agl, mean, v_air_ned) }
+    };
+    let grid_dt_s = field.turbulence.as_ref().map_or(f64::INFINITY, |c| c.grid_dt_s);
+    let mut next_grid = 0u64;
     Ok((0..=n)
         .map(|k| {
             let t = k as f64 * path.dt_s;
-            let (pn, pe) = (v_h * c * t, v_h * s * t);
-            let alt = path.start_alt_m + climb * t;
-            let agl = alt - path.site_alt_m;
-            let mean = field.steady_ned_mps(pn, pe, agl, alt);
+            let (pn, pe, alt, agl, mean) = state(t);
             let mut gust = [0.0; 3];
             let mut wind = mean;
             let (mut turb_uvw, mut turb_ned, mut turb_pqr) = ([0.0; 3], [0.0; 3], [0.0; 3]);
             if let Some(r) = turb.as_mut() {
-                let s = r.at(t, path.airspeed_mps, agl);
-                let (h, p) = axes_heading_pitch(agl, mean, v_air_ned);
-                turb_uvw = [s.u_mps, s.v_mps, s.w_mps];
-                turb_pqr = [s.p_rps, s.q_rps, s.r_rps];
-                turb_ned = to_ned(&s, h, p);
+                // The grid times up to t first, each with the path's state there: the grid
+                // samples (their airspeed, height and axes) then do not depend on the sampling
+                // step.
+                while next_grid as f64 <= t / grid_dt_s + 1e-9 {
+                    let tg = next_grid as f64 * grid_dt_s;
+                    let (_, _, _, agl_g, mean_g) = state(tg);
+                    r.at(tg, query(agl_g, mean_g), agl_g);
+                    next_grid += 1;
+                }
+                let s = r.at(t, query(agl, mean), agl);
+                let m = s.model;
+                turb_uvw = [m.u_mps, m.v_mps, m.w_mps];
+                turb_pqr = [m.p_rps, m.q_rps, m.r_rps];
+                turb_ned = s.vel_ned_mps;
                 for j in 0..3 {
                     wind[j] += turb_ned[j];
                 }
