@@ -1,7 +1,9 @@
 //! One-dimensional lookup tables with linear interpolation.
 //!
-//! Used for drag coefficient against Mach number and thrust against time. The abscissa must be
-//! strictly increasing and every value finite; this is checked when the table is built.
+//! Used for drag coefficient against Mach number and thrust against time; the abscissa itself
+//! ([`Grid`]) also serves the axisymmetric model's Mach table of eleven coefficients. The
+//! abscissa must be strictly increasing and every value finite; this is checked when the table
+//! is built.
 //!
 //! Out-of-range policy: [`Table1::eval`] clamps to the first or last ordinate (the usual
 //! convention for aerodynamic tables, and what the seed-003 projectile data needs below M 0.2).
@@ -75,8 +77,7 @@ impl Grid {
 
     /// Index `i` of the segment `[x[i], x[i+1]]` that holds `v` (clamped to the end segments).
     #[inline(always)]
-    #[must_use]
-    pub fn segment(&self, v: f64) -> usize {
+    fn segment(&self, v: f64) -> usize {
         segment_of(&self.x, self.uniform, v)
     }
 
@@ -233,6 +234,25 @@ mod tests {
             assert_eq!(segment_of(&x, Some(inv), v), want, "at {v}");
         }
         assert!(uniform_spacing(&[0.0, 1.0, 3.0]).is_none());
+    }
+
+    #[test]
+    fn the_grid_locates_with_fractions_within_an_ulp_of_the_quotient() {
+        let x = vec![0.2, 0.45, 0.7, 1.3, 4.0];
+        let g = Grid::new(x.clone()).unwrap();
+        assert_eq!(g.locate(0.2), GridPoint::Below);
+        assert_eq!(g.locate(-3.0), GridPoint::Below);
+        assert_eq!(g.locate(4.0), GridPoint::Above);
+        assert_eq!(g.locate(0.45), GridPoint::Inside(1, 0.0));
+        assert!(matches!(g.locate(f64::NAN), GridPoint::Inside(_, f) if f.is_nan()));
+        for k in 1..1000 {
+            let v = 0.2 + 3.8 * f64::from(k) / 1000.0;
+            let GridPoint::Inside(i, f) = g.locate(v) else { panic!("{v} inside") };
+            assert!(x[i] <= v && v < x[i + 1], "{v} in segment {i}");
+            let want = (v - x[i]) / (x[i + 1] - x[i]);
+            assert!((f - want).abs() <= f64::EPSILON * want, "{v}: {f} vs {want}");
+        }
+        assert_eq!(Grid::new(vec![0.0, f64::INFINITY]), Err(TableError::NotFinite(1)));
     }
 
     #[test]
