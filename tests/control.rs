@@ -354,6 +354,20 @@ fn ziegler_nichols_on_the_aerosonde_pitch_loop() {
         line.split("ultimate gain ").nth(1).unwrap().split(',').next().unwrap().trim().parse().unwrap();
     assert!(ku < 0.0 && ku.abs() > 2.0 * 1.44407, "{ku}");
     assert!(t.contains("elevator <- q_radps: no ultimate gain"));
+    // Loops that cannot be set up fail with the reason.
+    for (spec, why) in [
+        (
+            "flaps:theta_rad",
+            "unknown channel `flaps` (the vehicle's channels: elevator, aileron, rudder, throttle)",
+        ),
+        ("elevator:north_m", "a state other than north_m or east_m"),
+        ("elevator:pitch", "unknown state `pitch`"),
+        ("elevator", "a loop is CHANNEL:STATE"),
+    ] {
+        let o = sortie(dir.path(), &["linearize", camp.to_str().unwrap(), "--zn", spec]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.contains(why), "{spec}: {err}");
+    }
 }
 
 /// Summaries of the first `n` runs of the canard-autopilot campaign with `overrides`.

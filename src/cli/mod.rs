@@ -335,37 +335,16 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
             );
             print!("{}", sortie::linear::text::render(&model));
             for spec in &zn {
-                let (ch, st) = spec
-                    .split_once(':')
-                    .with_context(|| format!("--zn needs CHANNEL:STATE (got `{spec}`)"))?;
-                let mixer = sortie::sim::control::Mixer::for_aero(&inputs.vehicle.aero)
-                    .context("--zn needs a vehicle with aerodynamic controls")?;
-                let ci = mixer
-                    .channel_names()
-                    .iter()
-                    .position(|c| *c == ch)
-                    .with_context(|| format!("--zn: unknown channel `{ch}`"))?;
-                let si = model
-                    .states
-                    .iter()
-                    .position(|s| *s == st)
-                    .with_context(|| format!("--zn: unknown state `{st}`"))?;
-                let tau =
-                    inputs.control.as_ref().and_then(|l| l.actuators[ci]).map_or(0.0, |a| a.time_constant_s);
-                // Without the horizontal position (the last two states: trivial integrators).
-                let n = model.states.len() - 2;
-                anyhow::ensure!(si < n, "--zn: the loop must measure a state other than north_m or east_m");
-                let a = model.a.view((0, 0), (n, n)).into_owned();
-                let b: Vec<f64> = model.channel_column(mixer, ci).into_iter().take(n).collect();
-                let c: Vec<f64> = (0..n).map(|j| if j == si { 1.0 } else { 0.0 }).collect();
-                match sortie::linear::zn::ultimate(&a, &b, &c, tau) {
+                let l = sortie::linear::zn::tune_loop(&model, &inputs, spec).context("--zn")?;
+                let (ch, st) = (&l.channel, &l.state);
+                match l.ultimate {
                     None => println!(
                         "Ziegler-Nichols {ch} <- {st}: no ultimate gain (no gain up to 1e6 makes the loop oscillate)"
                     ),
                     Some(u) => {
                         println!(
-                            "Ziegler-Nichols {ch} <- {st} (actuator tau {tau} s): ultimate gain {:.6}, period {:.4} s",
-                            u.gain, u.period_s
+                            "Ziegler-Nichols {ch} <- {st} (actuator tau {} s): ultimate gain {:.6}, period {:.4} s",
+                            l.actuator_tau_s, u.gain, u.period_s
                         );
                         for (name, g) in sortie::linear::zn::rules(&u) {
                             println!("  {name:4} kp {:+.6}  ki {:+.6}  kd {:+.6}", g.kp, g.ki, g.kd);

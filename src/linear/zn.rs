@@ -12,9 +12,79 @@
 //! 1e-6 to 1e6 and bisection to 1e-10 relative. Non-oscillatory modes (the heading, altitude and
 //! position integrators at zero, whose rounding may split into pairs with imaginary parts up to
 //! about 1e-8 of the largest entry of A) do not count: oscillatory means |Im| > 1e-6 times that
-//! entry. Pass the model without its horizontal position (its trivial integrators). Pure.
+//! entry. Pass the model without its horizontal position (its trivial integrators);
+//! [`tune_loop`] sets up such a loop from a [`LinearModel`] by channel and state name. Pure.
 
+use super::LinearModel;
+use crate::sim::RunInputs;
+use crate::sim::control::Mixer;
 use nalgebra::DMatrix;
+use thiserror::Error;
+
+/// Why a loop could not be set up on a linear model.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum LoopError {
+    /// `CHANNEL:STATE` was not of that form.
+    #[error("a loop is CHANNEL:STATE (got `{0}`)")]
+    Syntax(String),
+    /// The vehicle has no aerodynamic controls to move.
+    #[error("the vehicle has no aerodynamic controls")]
+    NoControls,
+    /// No channel of that name in the vehicle's control mixer.
+    #[error("unknown channel `{0}` (the vehicle's channels: {1})")]
+    UnknownChannel(String, String),
+    /// No state of that name in the linear model.
+    #[error("unknown state `{0}`")]
+    UnknownState(String),
+    /// The horizontal position is left out (trivial integrators).
+    #[error("the loop must measure a state other than north_m or east_m")]
+    PositionState,
+}
+
+/// One proportional loop of a linear model and its ultimate point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Loop {
+    /// The control channel the loop moves.
+    pub channel: String,
+    /// The state it measures.
+    pub state: String,
+    /// Time constant of the channel's actuator in the run's control law, s (0: none).
+    pub actuator_tau_s: f64,
+    /// The ultimate gain and period ([`ultimate`]); None if the loop has none.
+    pub ultimate: Option<Ultimate>,
+}
+
+/// The loop `spec` = `CHANNEL:STATE` (e.g. `elevator:theta_rad`) of `model`, linearised from
+/// the run `inputs`: the column of B that the channel of the vehicle's control mixer moves, the
+/// state as output, through the actuator the run's control law gives the channel (if any), on
+/// the model without its horizontal position; and its ultimate point.
+pub fn tune_loop(model: &LinearModel, inputs: &RunInputs, spec: &str) -> Result<Loop, LoopError> {
+    let (ch, st) = spec.split_once(':').ok_or_else(|| LoopError::Syntax(spec.to_string()))?;
+    let mixer = Mixer::for_aero(&inputs.vehicle.aero).ok_or(LoopError::NoControls)?;
+    let ci = mixer
+        .channel_names()
+        .iter()
+        .position(|c| *c == ch)
+        .ok_or_else(|| LoopError::UnknownChannel(ch.to_string(), mixer.channel_names().join(", ")))?;
+    let si =
+        model.states.iter().position(|s| *s == st).ok_or_else(|| LoopError::UnknownState(st.to_string()))?;
+    let actuator_tau_s =
+        inputs.control.as_ref().and_then(|l| l.actuators[ci]).map_or(0.0, |a| a.time_constant_s);
+    // Without the horizontal position (the last two states: trivial integrators).
+    let n = model.states.len() - 2;
+    if si >= n {
+        return Err(LoopError::PositionState);
+    }
+    let a = model.a.view((0, 0), (n, n)).into_owned();
+    let b: Vec<f64> = model.channel_column(mixer, ci).into_iter().take(n).collect();
+    let c: Vec<f64> = (0..n).map(|j| if j == si { 1.0 } else { 0.0 }).collect();
+    Ok(Loop {
+        channel: ch.to_string(),
+        state: st.to_string(),
+        actuator_tau_s,
+        ultimate: ultimate(&a, &b, &c, actuator_tau_s),
+    })
+}
 
 /// Ultimate gain (signed) and period, s.
 #[derive(Debug, Clone, Copy, PartialEq)]
