@@ -29,7 +29,7 @@ pub mod resolve_control;
 use crate::rng;
 use crate::sim::RunInputs;
 use crate::spec::path::Path;
-use crate::spec::{CampaignSpec, GridAxisSpec, RunDoc};
+use crate::spec::{CampaignSpec, GridAxisSpec, ModelKind, RunDoc};
 use dist::Dist;
 pub use resolve::{Invalid, resolve};
 use serde_json::Value;
@@ -107,6 +107,22 @@ pub struct Plan {
     scenarios: Vec<Scenario>,
     columns: Vec<ParamColumn>,
     trajectory_every_s: Option<f64>,
+}
+
+/// Why a grid axis or dispersion of `path` would do nothing in a campaign of `model`: each
+/// model validates the other's vehicle blocks but does not use them (the point mass flies
+/// `vehicle.drag` and `vehicle.cd_scale`, the rigid body `vehicle.aero`).
+fn inert_parameter(model: ModelKind, path: &str) -> Option<&'static str> {
+    let under = |prefix: &str| path == prefix || path.starts_with(&format!("{prefix}."));
+    match model {
+        ModelKind::SixDof if under("vehicle.cd_scale") || under("vehicle.drag") => Some(
+            "acts on the point-mass drag, which the six_dof model does not use (its drag handle is vehicle.aero.cd_scale)",
+        ),
+        ModelKind::PointMass if under("vehicle.aero") => Some(
+            "acts on the 6-DOF aerodynamics, which the point_mass model does not use (its drag handle is vehicle.cd_scale)",
+        ),
+        _ => None,
+    }
 }
 
 fn axis_values(i: usize, a: &GridAxisSpec) -> Result<Vec<f64>, PlanError> {
@@ -247,6 +263,9 @@ impl Plan {
                          gravity.*, integrator.*, termination.*); an optional value must be given a nominal value first"
                     ),
                 );
+            }
+            if let Some(why) = inert_parameter(spec.model, p.as_str()) {
+                return err(at, format!("`{text}` {why}"));
             }
             Ok(p)
         };

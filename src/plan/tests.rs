@@ -76,12 +76,30 @@ fn invalid_values_name_the_spec_path() {
         (edit("kind: none", "kind: none, speed_mps: 3"), "winds[0].speed_mps"),
         (edit("runs: 3", "runs: 0"), "runs"),
         (edit("dt_s: 0.01", "dt_s: 0"), "integrator.dt_s"),
-        (edit("model: point_mass", "model: six_dof"), "vehicle.mass_properties"),
+        (
+            edit("model: point_mass", "model: six_dof")
+                .replace("param: vehicle.cd_scale", "param: vehicle.dry_mass_kg"),
+            "vehicle.mass_properties",
+        ),
+        // A parameter of the other model's vehicle blocks would do nothing.
+        (edit("model: point_mass", "model: six_dof"), "grid[1].param"),
     ];
     for (src, path) in cases {
         let e = plan_of(&src).expect_err(path);
         assert_eq!(e.path, path, "{e}");
     }
+}
+
+#[test]
+fn parameters_of_the_other_models_vehicle_blocks_are_refused() {
+    let e = plan_of(&edit("model: point_mass", "model: six_dof")).unwrap_err();
+    assert!(e.message.contains("`vehicle.cd_scale` acts on the point-mass drag"), "{e}");
+    assert!(inert_parameter(ModelKind::SixDof, "vehicle.drag.cd[1]").is_some());
+    assert!(inert_parameter(ModelKind::SixDof, "vehicle.aero.cd_scale").is_none());
+    assert!(inert_parameter(ModelKind::PointMass, "vehicle.aero.cd_scale").is_some());
+    assert!(inert_parameter(ModelKind::PointMass, "vehicle.cd_scale").is_none());
+    // Only whole path segments count.
+    assert!(inert_parameter(ModelKind::SixDof, "vehicle.cd_scale_x").is_none());
 }
 
 #[test]
