@@ -262,13 +262,15 @@ impl Dynamics<N> for RigidBody {
         let mass_kg = m.mass_kg;
 
         // The aerodynamic force is the last input to be known (it waits on the Mach table):
-        // each sum takes it last, and the 1 / m goes on the rotation, not on the force.
+        // each sum takes it last, and the 1 / m goes on the rotation, not on the force. The
+        // moment `m_b` is the aerodynamic moment about the reference point plus the thrust's
+        // about the CG; the aerodynamic force's moment about the CG joins it last.
         let mut f_b = loads.force_body_n;
-        let mut m_cg = loads.moment_body_nm;
+        let mut m_b = loads.moment_body_nm;
         if let Some(motor) = veh.motor.as_ref().filter(|_| thrust_n != 0.0) {
             let t_b = scale(motor.dir_body, thrust_n);
             f_b = add(f_b, t_b);
-            m_cg = add(m_cg, cross(sub(motor.position_body_m, m.cg_m), t_b));
+            m_b = add(m_b, cross(sub(motor.position_body_m, m.cg_m), t_b));
         }
         let g = inp.earth.gravity_i(&k.local, r);
         let c_b_i_per_kg = c_b_i.map(|row| scale(row, m.inv_mass));
@@ -279,7 +281,7 @@ impl Dynamics<N> for RigidBody {
         } else {
             let diagonal = self.diagonal_inertia;
             let iw = mul_vec_diag(&m.inertia_kgm2, w, diagonal);
-            let mut rhs = sub(m_cg, cross(w, iw));
+            let mut rhs = sub(m_b, cross(w, iw));
             if frac_rate != 0.0 {
                 let i_dot: Mat3 = std::array::from_fn(|i| scale(self.inertia_change[i], frac_rate));
                 rhs = sub(rhs, mul_vec(&i_dot, w));
