@@ -570,9 +570,10 @@ where
     }
 }
 
-/// Implements `Deserialize` for an enum tagged by `model` whose variants each hold a struct.
-macro_rules! tagged_enum {
-    ($enum:ident, $expecting:literal, $($name:literal => $variant:ident($spec:ty)),+ $(,)?) => {
+/// Implements `Deserialize` for `$enum` by a visitor with the given methods, which the
+/// deserializer drives through `$drive` (`deserialize_map`, `deserialize_any`).
+macro_rules! deserialize_by_visitor {
+    ($enum:ident, $expecting:literal, $drive:ident, { $($methods:tt)* }) => {
         impl<'de> Deserialize<'de> for $enum {
             fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
                 struct V;
@@ -581,23 +582,32 @@ macro_rules! tagged_enum {
                     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
                         f.write_str($expecting)
                     }
-                    fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<$enum, A::Error> {
-                        const NAMES: &[&str] = &[$($name),+];
-                        fn pick<'de, E: serde::de::Error, X: Deserializer<'de, Error = E>>(
-                            model: &str,
-                            x: X,
-                        ) -> Result<$enum, E> {
-                            match model {
-                                $($name => <$spec>::deserialize(x).map($enum::$variant),)+
-                                other => Err(E::unknown_variant(other, NAMES)),
-                            }
-                        }
-                        tagged_map(map, pick, pick)
-                    }
+                    $($methods)*
                 }
-                d.deserialize_map(V)
+                d.$drive(V)
             }
         }
+    };
+}
+
+/// Implements `Deserialize` for an enum tagged by `model` whose variants each hold a struct.
+macro_rules! tagged_enum {
+    ($enum:ident, $expecting:literal, $($name:literal => $variant:ident($spec:ty)),+ $(,)?) => {
+        deserialize_by_visitor!($enum, $expecting, deserialize_map, {
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<$enum, A::Error> {
+                const NAMES: &[&str] = &[$($name),+];
+                fn pick<'de, E: serde::de::Error, X: Deserializer<'de, Error = E>>(
+                    model: &str,
+                    x: X,
+                ) -> Result<$enum, E> {
+                    match model {
+                        $($name => <$spec>::deserialize(x).map($enum::$variant),)+
+                        other => Err(E::unknown_variant(other, NAMES)),
+                    }
+                }
+                tagged_map(map, pick, pick)
+            }
+        });
     };
 }
 
@@ -617,35 +627,25 @@ tagged_enum!(PropulsionSpec, "a propulsion model: a mapping with `model: beard_p
 /// (`map`), told apart by the kind of the YAML value.
 macro_rules! number_or_table {
     ($enum:ident, $expecting:literal, $(num => $num:ident,)? $(seq => $seq:ident($seq_ty:ty),)? $(map => $map:ident($map_ty:ty),)?) => {
-        impl<'de> Deserialize<'de> for $enum {
-            fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-                struct V;
-                impl<'de> Visitor<'de> for V {
-                    type Value = $enum;
-                    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                        f.write_str($expecting)
-                    }
-                    $(fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<$enum, E> {
-                        Ok($enum::$num(v))
-                    }
-                    #[allow(clippy::cast_precision_loss)]
-                    fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<$enum, E> {
-                        Ok($enum::$num(v as f64))
-                    }
-                    #[allow(clippy::cast_precision_loss)]
-                    fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<$enum, E> {
-                        Ok($enum::$num(v as f64))
-                    })?
-                    $(fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<$enum, A::Error> {
-                        <$seq_ty>::deserialize(SeqAccessDeserializer::new(seq)).map($enum::$seq)
-                    })?
-                    $(fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<$enum, A::Error> {
-                        <$map_ty>::deserialize(MapAccessDeserializer::new(map)).map($enum::$map)
-                    })?
-                }
-                d.deserialize_any(V)
+        deserialize_by_visitor!($enum, $expecting, deserialize_any, {
+            $(fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<$enum, E> {
+                Ok($enum::$num(v))
             }
-        }
+            #[allow(clippy::cast_precision_loss)]
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<$enum, E> {
+                Ok($enum::$num(v as f64))
+            }
+            #[allow(clippy::cast_precision_loss)]
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<$enum, E> {
+                Ok($enum::$num(v as f64))
+            })?
+            $(fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<$enum, A::Error> {
+                <$seq_ty>::deserialize(SeqAccessDeserializer::new(seq)).map($enum::$seq)
+            })?
+            $(fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<$enum, A::Error> {
+                <$map_ty>::deserialize(MapAccessDeserializer::new(map)).map($enum::$map)
+            })?
+        });
     };
 }
 
